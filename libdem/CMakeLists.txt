@@ -1,0 +1,17 @@
+add_library(dem
+  contact/force_field.cpp
+  integrate/velocity_verlet.cpp
+  neighbor/neighbor_list.cpp
+  observe/observables.cpp
+  prepare/preparation.cpp
+  sim/simulation.cpp
+  io/h5.cpp
+  io/lammps_data.cpp
+  io/run_file.cpp
+  params/run_parameters.cpp
+)
+target_include_directories(dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dem PUBLIC OpenMP::OpenMP_CXX)
+target_include_directories(dem PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(dem PUBLIC ${HDF5_C_LIBRARIES})
+target_compile_definitions(dem PUBLIC DEM_VERSION="${PROJECT_VERSION}" DEM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

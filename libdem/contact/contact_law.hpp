@@ -1,0 +1,115 @@
+#pragma once
+// The paper's contact law split into compile-time policies (section "Model and numerical method").
+// Each policy is a small stateless evaluator with inline, branch-free arithmetic on one pair; the
+// pair loop (pair_kernel.hpp) combines them with `if constexpr`, so an effect a scene does not use
+// is not compiled into its kernel at all.
+//
+// Sign conventions, shared by every policy: r_ij = r_i - r_j, n_ij = r_ij / r, t_ij = z x n_ij;
+// a positive normal force pushes i away from j; forces are "force on i". Units: kn = d0 = m0 = 1.
+// Arithmetic follows LAMMPS pair gran/hooke/history operation by operation (including the "ccel"
+// form F_n / r), so the dry model agrees with stock LAMMPS to round-off.
+#include "libdem/params/model_parameters.hpp"
+
+#include <cmath>
+
+namespace dem::contact {
+
+/// Eq. (fc), first branch: F_c = kn (d_ij - r) for r < r_m, continued with the same slope into the
+/// attractive region d_ij < r < r_m. Returned as F_c / r (LAMMPS "ccel" form).
+struct LinearRepulsion {
+    double kn;
+    double forceOverR(double radsum, double r, double rinv) const { return kn * (radsum - r) * rinv; }
+};
+
+/// No attraction: the interaction range is the contact distance d_ij.
+struct NoCohesion {
+    static constexpr bool enabled = false;
+};
+
+/// Eq. (fc), attractive shell d_ij <= r < l_c: kn (d_ij - r) up to r_m = (1+a) d_ij, then
+/// -kn (l_c - r) down to l_c = (1+2a) d_ij, zero beyond. Minimum -a kn d_ij at r_m. The shell
+/// exerts no torque and carries no damping or friction.
+struct PiecewiseLinearCohesion {
+    static constexpr bool enabled = true;
+    double kn;
+    double one_plus_a;
+    double one_plus_2a;
+
+    double cutoff(double radsum) const { return one_plus_2a * radsum; }
+    /// Scalar conservative force F_c for d_ij <= r < l_c (negative: attraction).
+    double shellForce(double radsum, double r) const {
+        const double r_m = one_plus_a * radsum;
+        if (r < r_m) return kn * (radsum - r);
+        return -kn * (one_plus_2a * radsum - r);
+    }
+};
+
+/// No normal dissipation.
+struct NoDamping {
+    static constexpr bool enabled = false;
+};
+
+/// Eq. (fd): F_d = -eta_n v_n on contacts, eta_n = m_red gamma_n, v_n = (v_i - v_j) . n_ij.
+/// Returned as -F_d / r, with vnnr = (v_i - v_j) . r_ij.
+struct ViscousNormalDamping {
+    static constexpr bool enabled = true;
+    double gamma_n;
+    double dampOverR(double m_red, double vnnr, double rsqinv) const {
+        return m_red * gamma_n * vnnr * rsqinv;
+    }
+};
+
+/// No tangential force.
+struct NoFriction {
+    static constexpr bool hasHistory = false;
+};
+
+/// Eq. (ft): tangential spring kt on delta = integral of v_t dt while in contact, capped by
+/// mu |kn (d_ij - r) + F_d| (attraction excluded). History as in LAMMPS gran/hooke/history: a
+/// lab-frame vector s that gains v_t dt each step, is then projected onto the current tangent
+/// plane without rescaling (scalar form: delta_new = delta_old cos(dtheta) + v_t dt), and is
+/// truncated to kt |s| = mu |F_n| when the cap is exceeded. v_t uses the half-step velocities that
+/// velocity Verlet hands to the force evaluation; the lever arm of the torque is the radius.
+struct CoulombFriction {
+    static constexpr bool hasHistory = true;
+    double kt;
+    double mu;
+    double dt;
+
+    /// Updates the spring (sx, sy) of one contact in place and returns the tangential force on i.
+    /// vt1, vt2: tangential relative velocity of the surfaces at the contact (LAMMPS vtr).
+    /// normal_force_r: the contact's (elastic + dissipative) F_n / r.
+    template <bool UpdateHistory>
+    void apply(double dx, double dy, double r, double rsqinv, double vt1, double vt2,
+               double normal_force_over_r, double& sx, double& sy, double& fs1,
+               double& fs2) const {
+        if constexpr (UpdateHistory) {
+            sx += vt1 * dt;
+            sy += vt2 * dt;
+        }
+        const double shrmag = std::sqrt(sx * sx + sy * sy);
+        const double rsht = (sx * dx + sy * dy) * rsqinv;
+        if constexpr (UpdateHistory) {
+            sx -= rsht * dx;
+            sy -= rsht * dy;
+        }
+        fs1 = -(kt * sx);
+        fs2 = -(kt * sy);
+        const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2);
+        const double fn = mu * std::fabs(normal_force_over_r * r);
+        if (fs > fn) {
+            if (shrmag != 0.0) {
+                const double scale = fn / fs;
+                sx = scale * sx;
+                sy = scale * sy;
+                fs1 *= scale;
+                fs2 *= scale;
+            } else {
+                fs1 = 0.0;
+                fs2 = 0.0;
+            }
+        }
+    }
+};
+
+} // namespace dem::contact

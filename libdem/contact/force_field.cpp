@@ -1,0 +1,117 @@
+#include "libdem/contact/force_field.hpp"
+
+#include "libdem/contact/pair_kernel.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace dem {
+namespace {
+
+using namespace contact;
+
+template <class Cohesion> Cohesion makeCohesion(const ContactParameters& c) {
+    if constexpr (Cohesion::enabled)
+        return Cohesion{c.kn, 1.0 + c.attraction, 1.0 + 2.0 * c.attraction};
+    else
+        return Cohesion{};
+}
+template <class Damping> Damping makeDamping(const ContactParameters& c) {
+    if constexpr (Damping::enabled)
+        return Damping{c.gamma_n};
+    else
+        return Damping{};
+}
+template <class Friction> Friction makeFriction(const ContactParameters& c, double dt) {
+    if constexpr (Friction::hasHistory)
+        return Friction{c.kt, c.mu, dt};
+    else
+        return Friction{};
+}
+
+template <class Cohesion, class Damping, class Friction, bool Sample, bool Update>
+void runKernel(const ForceField& ff, Particles& p, const LeesEdwardsBox& box, NeighborList& list,
+               ParticleVirials* sample) {
+    const ContactParameters& c = ff.parameters();
+    const ContactLaw<Cohesion, Damping, Friction> law{LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c),
+                                                      makeDamping<Damping>(c),
+                                                      makeFriction<Friction>(c, ff.dt())};
+    computePairForces<Cohesion, Damping, Friction, Sample, Update>(law, p, box, list, sample);
+}
+
+template <class Cohesion, class Damping, class Friction>
+void fill(ForceField::Kernel (&k)[2][2]) {
+    k[0][0] = &runKernel<Cohesion, Damping, Friction, false, false>;
+    k[0][1] = &runKernel<Cohesion, Damping, Friction, false, true>;
+    k[1][0] = &runKernel<Cohesion, Damping, Friction, true, false>;
+    k[1][1] = &runKernel<Cohesion, Damping, Friction, true, true>;
+}
+
+template <class Cohesion, class Damping>
+void selectFriction(const ContactParameters& c, ForceField::Kernel (&k)[2][2]) {
+    if (c.hasFriction())
+        fill<Cohesion, Damping, CoulombFriction>(k);
+    else
+        fill<Cohesion, Damping, NoFriction>(k);
+}
+
+template <class Cohesion>
+void selectDamping(const ContactParameters& c, ForceField::Kernel (&k)[2][2]) {
+    if (c.hasDamping())
+        selectFriction<Cohesion, ViscousNormalDamping>(c, k);
+    else
+        selectFriction<Cohesion, NoDamping>(c, k);
+}
+
+void requireFinite(double v, const char* name) {
+    if (!std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must be finite");
+}
+
+} // namespace
+
+ForceField::ForceField(const ContactParameters& c, double dt) : params_(c), dt_(dt) {
+    requireFinite(c.kn, "kn");
+    requireFinite(c.kt, "kt");
+    requireFinite(c.mu, "mu");
+    requireFinite(c.gamma_n, "gamma-n");
+    requireFinite(c.attraction, "attraction");
+    if (!(c.kn > 0.0)) throw std::invalid_argument("kn = " + std::to_string(c.kn) + " must be > 0");
+    if (c.kt < 0.0) throw std::invalid_argument("kt = " + std::to_string(c.kt) + " must be >= 0");
+    if (c.mu < 0.0) throw std::invalid_argument("mu = " + std::to_string(c.mu) + " must be >= 0");
+    if (c.gamma_n < 0.0)
+        throw std::invalid_argument("gamma-n = " + std::to_string(c.gamma_n) + " must be >= 0");
+    if (c.attraction < 0.0)
+        throw std::invalid_argument("attraction = " + std::to_string(c.attraction) + " must be >= 0");
+    if (c.attraction > 0.5)
+        throw std::invalid_argument("attraction = " + std::to_string(c.attraction) +
+                                    " exceeds 0.5: the model is a short-range attraction");
+    if (c.mu > 0.0 && c.kt == 0.0)
+        throw std::invalid_argument("mu = " + std::to_string(c.mu) +
+                                    " with kt = 0: Coulomb friction needs a tangential spring "
+                                    "(set kt > 0, or mu = 0 for frictionless disks)");
+    if (!(dt > 0.0) || !std::isfinite(dt))
+        throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
+
+    if (c.hasAttraction())
+        selectDamping<PiecewiseLinearCohesion>(c, kernels_);
+    else
+        selectDamping<NoCohesion>(c, kernels_);
+}
+
+void ForceField::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& list,
+                         ParticleVirials* sample, bool update_history) const {
+    if (sample && sample->size() != p.size()) sample->resize(p.size());
+    kernels_[sample ? 1 : 0][update_history ? 1 : 0](*this, p, box, list, sample);
+}
+
+std::string ForceField::kernelName() const {
+    std::ostringstream s;
+    s << "repulsion";
+    if (params_.hasAttraction()) s << "+attraction";
+    if (params_.hasDamping()) s << "+damping";
+    if (params_.hasFriction()) s << "+friction";
+    return s.str();
+}
+
+} // namespace dem

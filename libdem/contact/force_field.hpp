@@ -1,0 +1,45 @@
+#pragma once
+// Chooses, once at set-up, the compiled pair kernel for the effects a scene uses (attraction,
+// damping, friction) and runs it. Nothing is decided per pair.
+#include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/neighbor/neighbor_list.hpp"
+#include "libdem/observe/virial_sample.hpp"
+#include "libdem/params/model_parameters.hpp"
+#include "libdem/state/particles.hpp"
+
+#include <string>
+
+namespace dem {
+
+class ForceField {
+public:
+    /// Throws std::invalid_argument naming the parameters of an invalid combination.
+    ForceField(const ContactParameters& params, double dt);
+
+    /// Forces and torques at the current positions (velocities are the half-step ones inside a
+    /// step, the full ones at set-up). `sample` non-null fills the per-particle virials.
+    /// `update_history` false evaluates the tangential springs without advancing them, as LAMMPS
+    /// does during run set-up.
+    void compute(Particles& p, const LeesEdwardsBox& box, NeighborList& list,
+                 ParticleVirials* sample, bool update_history) const;
+
+    const ContactParameters& parameters() const { return params_; }
+    double dt() const { return dt_; }
+    bool needsHistory() const { return params_.hasFriction(); }
+    /// Largest interaction distance for particles of radius up to `max_radius`.
+    double interactionRange(double max_radius) const {
+        return params_.rangeFactor() * 2.0 * max_radius;
+    }
+    /// The effects compiled into the selected kernel, e.g. "repulsion+attraction+damping+friction".
+    std::string kernelName() const;
+
+    using Kernel = void (*)(const ForceField&, Particles&, const LeesEdwardsBox&, NeighborList&,
+                            ParticleVirials*);
+
+private:
+    ContactParameters params_;
+    double dt_;
+    Kernel kernels_[2][2]; ///< [sample][update_history]
+};
+
+} // namespace dem

@@ -1,0 +1,163 @@
+#include "libdem/observe/observables.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace dem {
+namespace {
+
+int sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+} // namespace
+
+int defaultProfileBins(double ly) { return std::max(1, static_cast<int>(std::floor(ly / 2.0))); }
+
+Observables measure(const Particles& p, const LeesEdwardsBox& box, const NeighborList& list,
+                    const ParticleVirials& virials, const FlowProfile& profile) {
+    const std::size_t n = p.size();
+    const double inv_area = 1.0 / box.area();
+    Observables o;
+    o.strain = box.strain();
+
+    // Virial parts: the full list counts each pair twice.
+    std::size_t contacts = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const VirialAccumulator& a = virials[i];
+        for (int k = 0; k < kVirialPartCount; ++k) {
+            o.part[k].xx += a.xx[k];
+            o.part[k].yy += a.yy[k];
+            o.part[k].xy += a.xy[k];
+            o.part[k].yx += a.yx[k];
+        }
+        contacts += static_cast<std::size_t>(a.contacts);
+    }
+    for (auto& s : o.part) {
+        s.xx *= -0.5 * inv_area;
+        s.yy *= -0.5 * inv_area;
+        s.xy *= -0.5 * inv_area;
+        s.yx *= -0.5 * inv_area;
+    }
+
+    // Local mean flow V_x(y), mass weighted per bin.
+    const int bins = std::max(1, profile.bins);
+    std::vector<double> bin_mass(bins, 0.0), bin_momentum(bins, 0.0);
+    auto binOf = [&](double y) {
+        return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / box.ly() * bins)), 0, bins - 1);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        const int b = binOf(p.y[i]);
+        bin_mass[b] += p.mass[i];
+        bin_momentum[b] += p.mass[i] * p.vx[i];
+    }
+    double spin_sum = 0.0, torque_sq = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const int b = binOf(p.y[i]);
+        const double dvx = p.vx[i] - bin_momentum[b] / bin_mass[b];
+        const double dvy = p.vy[i];
+        const double m = p.mass[i];
+        o.kinetic.xx += m * dvx * dvx;
+        o.kinetic.yy += m * dvy * dvy;
+        o.kinetic.xy += m * dvx * dvy;
+        o.kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+        o.fluctuating_kinetic_energy += 0.5 * m * (dvx * dvx + dvy * dvy);
+        o.rotational_energy += 0.5 * diskInertia(m, p.radius[i]) * p.omega[i] * p.omega[i];
+        spin_sum += p.omega[i];
+        torque_sq += p.torque[i] * p.torque[i];
+    }
+    o.kinetic.xx *= -inv_area;
+    o.kinetic.yy *= -inv_area;
+    o.kinetic.xy *= -inv_area;
+    o.kinetic.yx = o.kinetic.xy;
+
+    o.total = o.kinetic;
+    for (const auto& s : o.part) {
+        o.total.xx += s.xx;
+        o.total.yy += s.yy;
+        o.total.xy += s.xy;
+        o.total.yx += s.yx;
+    }
+
+    const double nd = static_cast<double>(n);
+    o.coordination = static_cast<double>(contacts) / nd;
+    o.torque_rms = std::sqrt(torque_sq / nd);
+    o.mean_spin_ratio = box.shearRate() != 0.0 ? (spin_sum / nd) / (-0.5 * box.shearRate())
+                                               : std::numeric_limits<double>::quiet_NaN();
+
+    // C_tau and the largest overlap: one more pass over the contacts, only on sample steps.
+    long long sign_sum = 0;
+    double max_overlap = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::uint32_t slot = list.rowBegin(i); slot < list.rowEnd(i); ++slot) {
+            const std::uint32_t j = list.neighbor(slot);
+            const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
+            const double rsq = s.dx * s.dx + s.dy * s.dy;
+            const double radsum = p.radius[i] + p.radius[j];
+            if (rsq < radsum * radsum) {
+                sign_sum += sign(p.torque[i]) * sign(p.torque[j]);
+                max_overlap = std::max(max_overlap, radsum - std::sqrt(rsq));
+            }
+        }
+    }
+    o.torque_sign_correlation = contacts > 0 ? static_cast<double>(sign_sum) / static_cast<double>(contacts)
+                                             : std::numeric_limits<double>::quiet_NaN();
+    o.max_overlap = max_overlap;
+    return o;
+}
+
+std::vector<double> particlePressure(const Particles& p, const ParticleVirials& virials) {
+    std::vector<double> out(p.size());
+    constexpr int rep = static_cast<int>(VirialPart::Repulsive);
+    constexpr int att = static_cast<int>(VirialPart::Attractive);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const VirialAccumulator& a = virials[i];
+        const double d = 2.0 * p.radius[i];
+        const double trace = (a.xx[rep] + a.yy[rep]) + (a.xx[att] + a.yy[att]);
+        out[i] = trace / (std::numbers::pi * d * d);
+    }
+    return out;
+}
+
+const std::vector<std::string>& observableNames() {
+    static const std::vector<std::string> names = {
+        "strain",
+        "shear_stress",
+        "shear_stress_repulsive",
+        "shear_stress_attractive",
+        "shear_stress_dissipative",
+        "shear_stress_tangential",
+        "shear_stress_kinetic",
+        "pressure",
+        "pressure_repulsive",
+        "pressure_attractive",
+        "pressure_dissipative",
+        "pressure_tangential",
+        "pressure_kinetic",
+        "normal_stress_difference",
+        "coordination",
+        "torque_rms",
+        "mean_spin_ratio",
+        "torque_sign_correlation",
+        "kinetic_energy",
+        "fluctuating_kinetic_energy",
+        "rotational_energy",
+        "max_overlap"};
+    return names;
+}
+
+std::vector<double> flatten(const Observables& o) {
+    std::vector<double> v = {o.strain, o.total.xy};
+    for (const auto& s : o.part) v.push_back(s.xy);
+    v.push_back(o.kinetic.xy);
+    v.push_back(o.total.pressure());
+    for (const auto& s : o.part) v.push_back(s.pressure());
+    v.push_back(o.kinetic.pressure());
+    v.push_back(o.total.xx - o.total.yy);
+    v.insert(v.end(), {o.coordination, o.torque_rms, o.mean_spin_ratio, o.torque_sign_correlation,
+                       o.kinetic_energy, o.fluctuating_kinetic_energy, o.rotational_energy,
+                       o.max_overlap});
+    return v;
+}
+
+} // namespace dem

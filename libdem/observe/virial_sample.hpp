@@ -1,0 +1,41 @@
+#pragma once
+// Per-particle pair virial W_i = sum_j r_ij (x) F_ij, split by the force that carries it, filled by
+// the pair loop on sample steps only. Global stress (eq. stress) uses (1/2) sum_i W_i because the
+// list is full; the particle pressure p_i^(c) uses the conservative parts of W_i alone.
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace dem {
+
+enum class VirialPart : int { Repulsive = 0, Attractive = 1, Dissipative = 2, Tangential = 3 };
+inline constexpr int kVirialPartCount = 4;
+inline constexpr std::array<const char*, kVirialPartCount> kVirialPartNames = {
+    "repulsive", "attractive", "dissipative", "tangential"};
+
+/// xx, yy, xy and yx components of r_ij,alpha F_ij,beta for each part.
+struct VirialAccumulator {
+    std::array<double, kVirialPartCount> xx{}, yy{}, xy{}, yx{};
+    int contacts = 0; ///< overlapping pairs r < d_ij
+
+    void add(VirialPart part, double dx, double dy, double fx, double fy) {
+        const int k = static_cast<int>(part);
+        xx[k] += dx * fx;
+        yy[k] += dy * fy;
+        xy[k] += dx * fy;
+        yx[k] += dy * fx;
+    }
+};
+
+class ParticleVirials {
+public:
+    void resize(std::size_t n) { per_particle_.assign(n, VirialAccumulator{}); }
+    std::size_t size() const { return per_particle_.size(); }
+    void store(std::size_t i, const VirialAccumulator& a) { per_particle_[i] = a; }
+    const VirialAccumulator& operator[](std::size_t i) const { return per_particle_[i]; }
+
+private:
+    std::vector<VirialAccumulator> per_particle_;
+};
+
+} // namespace dem

@@ -1,0 +1,56 @@
+#pragma once
+// Every setting of a run, resolved (defaults filled in), as read from a scene file and the command
+// line and as stored in the run file's /parameters group. Units: d0, m0, kn, sqrt(m0/kn).
+#include "libdem/params/model_parameters.hpp"
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace dem {
+
+struct RunParameters {
+    // system and preparation
+    int n = 8192;
+    double phi = 0.80;
+    double diameter_ratio = 1.4;
+    std::uint64_t seed = 1;
+    double relax_ke = 1e-8;
+    double relax_drag = 0.5;
+    std::int64_t relax_max_steps = 2000000;
+    std::string from_lammps; ///< start from this LAMMPS data file instead of preparing
+    // contact law
+    ContactParameters contact;
+    // shear protocol and integration
+    double shear_rate = 1e-4;
+    double strain = 10.0;      ///< target accumulated strain of the shear run
+    std::int64_t steps = -1;   ///< target shear steps; -1: derived from strain
+    double dt = 2.5e-3;
+    double skin = 0.3;
+    // sampling and output
+    std::int64_t sample_interval = 1000;
+    std::int64_t frame_interval = 0; ///< 0: first and last frame only
+    double window_start = 8.0;
+    double window_end = 10.0;
+    int profile_bins = 0; ///< 0: bins about 2 d0 wide
+    int threads = 1;
+    std::string out = "run.h5";
+
+    /// Shear steps the run must reach.
+    std::int64_t targetSteps() const;
+    /// Throws std::invalid_argument naming the offending key.
+    void validate() const;
+};
+
+using ParameterValue = std::variant<std::int64_t, double, std::string>;
+struct NamedParameter {
+    std::string name;
+    ParameterValue value;
+};
+
+/// The physics and protocol keys in file order (threads and out are not physics and are omitted,
+/// so two runs that differ only in them have equal lists).
+std::vector<NamedParameter> physicsParameters(const RunParameters& p);
+
+} // namespace dem

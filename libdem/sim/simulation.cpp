@@ -1,0 +1,98 @@
+#include "libdem/sim/simulation.hpp"
+
+#include "libdem/integrate/velocity_verlet.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace dem {
+namespace {
+
+Particles validated(Particles p) {
+    if (p.size() < 2) throw std::invalid_argument("N = " + std::to_string(p.size()) + ": need at least 2 particles");
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const std::string who = "particle id " + std::to_string(p.id[i]);
+        if (!(p.radius[i] > 0.0) || !std::isfinite(p.radius[i]))
+            throw std::invalid_argument(who + ": diameter must be positive and finite");
+        if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i]))
+            throw std::invalid_argument(who + ": mass must be positive and finite");
+        for (double v : {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i]})
+            if (!std::isfinite(v)) throw std::invalid_argument(who + ": non-finite position or velocity");
+        if (i > 0 && p.id[i] <= p.id[i - 1])
+            throw std::invalid_argument(who + ": ids must be unique and stored in ascending order");
+    }
+    return p;
+}
+
+} // namespace
+
+double maxRadius(const Particles& p) {
+    return p.radius.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
+}
+
+Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactParameters& contact,
+                       const SimulationSettings& settings)
+    : particles_(validated(std::move(particles))), box_(box), force_field_(contact, box.dt()),
+      settings_(settings),
+      list_(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
+            force_field_.needsHistory()) {
+    profile_.bins = settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
+    wrapIntoBox();
+    list_.build(particles_, box_);
+}
+
+void Simulation::importHistory(const std::vector<ContactRecord>& records) {
+    dem::importHistory(list_, particles_, records);
+}
+
+std::vector<ContactRecord> Simulation::exportHistory() const { return dem::exportHistory(list_, particles_); }
+
+void Simulation::wrapIntoBox() {
+    Particles& p = particles_;
+    const bool have_reference = list_.buildCount() > 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.x[i] >= box_.xlo() && p.x[i] < box_.xlo() + box_.lx() && p.y[i] >= box_.ylo() &&
+            p.y[i] < box_.ylo() + box_.ly())
+            continue;
+        const LeesEdwardsBox::Shift s = box_.wrap(p.x[i], p.y[i], p.vx[i]);
+        if (have_reference) list_.shiftReference(i, s.dx, s.dy);
+    }
+}
+
+void Simulation::evaluate(bool sample, bool update_history) {
+    force_field_.compute(particles_, box_, list_, sample ? &virials_ : nullptr, update_history);
+    if (settings_.drag > 0.0) {
+        Particles& p = particles_;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.fx[i] -= settings_.drag * p.vx[i];
+            p.fy[i] -= settings_.drag * p.vy[i];
+        }
+    }
+}
+
+void Simulation::setup(bool sample) {
+    if (list_.needsRebuild(particles_, box_)) list_.build(particles_, box_);
+    evaluate(sample, false);
+    if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_);
+}
+
+void Simulation::step(bool sample) {
+    kickDrift(particles_, box_.dt());
+    box_.setStep(box_.step() + 1);
+    wrapIntoBox();
+    if (list_.needsRebuild(particles_, box_)) list_.build(particles_, box_);
+    evaluate(sample, true);
+    kick(particles_, box_.dt());
+    if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_);
+}
+
+double Simulation::kineticEnergyPerParticle() const {
+    const Particles& p = particles_;
+    double ke = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) ke += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+    return ke / static_cast<double>(p.size());
+}
+
+} // namespace dem
