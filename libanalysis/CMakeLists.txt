@@ -1,0 +1,2 @@
+add_library(analysis export/frame_table.cpp)
+target_link_libraries(analysis PUBLIC dem)

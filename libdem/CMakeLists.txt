@@ -9,6 +9,7 @@ add_library(dem
   io/lammps_data.cpp
   io/run_file.cpp
   params/run_parameters.cpp
+  sim/run_protocol.cpp
 )
 target_include_directories(dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dem PUBLIC OpenMP::OpenMP_CXX)

@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+
+file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(dem-unit-tests ${unit_sources})
+target_link_libraries(dem-unit-tests PRIVATE dem analysis GTest::gtest GTest::gtest_main)
+target_compile_definitions(dem-unit-tests PRIVATE
+  DEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  DEM_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
+include(GoogleTest)
+gtest_discover_tests(dem-unit-tests DISCOVERY_TIMEOUT 60)
+
+# Interoperability and cross-checks that drive the installed tools (system Python: numpy, h5py).
+set(DEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy and h5py (Debian packages)")
+add_test(NAME lammps_crosscheck
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/crosscheck.py ${PROJECT_BINARY_DIR}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/lammps-crosscheck)

@@ -1,0 +1,138 @@
+// dem-sim: run the paper's shear protocol on a scene file, every key overridable on the command line.
+#include "progress.hpp"
+
+#include "libdem/sim/run_protocol.hpp"
+
+#include <boost/program_options.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <omp.h>
+#include <sstream>
+
+namespace po = boost::program_options;
+
+namespace {
+
+po::options_description sceneOptions(dem::RunParameters& p) {
+    po::options_description o("Scene keys (scene file `key = value`, or --key value; units: d0, m0, kn, sqrt(m0/kn))");
+    o.add_options()
+        ("N", po::value(&p.n)->default_value(p.n), "number of disks, 50:50 small/large [-]")
+        ("phi", po::value(&p.phi)->default_value(p.phi), "packing fraction of the prepared system [-]")
+        ("diameter-ratio", po::value(&p.diameter_ratio)->default_value(p.diameter_ratio), "large/small diameter [-]")
+        ("seed", po::value(&p.seed)->default_value(p.seed), "random placement seed [-]")
+        ("relax-ke", po::value(&p.relax_ke)->default_value(p.relax_ke), "relaxation ends when sum m v^2/2N < this [kn d0^2]")
+        ("relax-drag", po::value(&p.relax_drag)->default_value(p.relax_drag), "viscous drag during relaxation [m0 sqrt(kn/m0)]")
+        ("relax-max-steps", po::value(&p.relax_max_steps)->default_value(p.relax_max_steps), "give up relaxation after this many steps [-]")
+        ("from-lammps", po::value(&p.from_lammps)->default_value(p.from_lammps), "start from this LAMMPS data file (atom_style sphere) instead of preparing")
+        ("kn", po::value(&p.contact.kn)->default_value(p.contact.kn), "normal spring constant [kn]")
+        ("kt", po::value(&p.contact.kt)->default_value(p.contact.kt), "tangential spring constant [kn]")
+        ("mu", po::value(&p.contact.mu)->default_value(p.contact.mu), "friction coefficient mu_p [-]")
+        ("gamma-n", po::value(&p.contact.gamma_n)->default_value(p.contact.gamma_n), "normal damping rate, eta_n = m_red gamma_n [sqrt(kn/m0)]")
+        ("attraction", po::value(&p.contact.attraction)->default_value(p.contact.attraction), "attraction parameter a; f_c = a kn d0 [-]")
+        ("shear-rate", po::value(&p.shear_rate)->default_value(p.shear_rate), "shear rate [sqrt(kn/m0)]")
+        ("strain", po::value(&p.strain)->default_value(p.strain), "target accumulated strain of the shear run [-]")
+        ("steps", po::value(&p.steps)->default_value(p.steps), "target shear steps (total for the run); -1: from strain [-]")
+        ("dt", po::value(&p.dt)->default_value(p.dt), "time step [sqrt(m0/kn)]")
+        ("skin", po::value(&p.skin)->default_value(p.skin), "Verlet skin [d0]")
+        ("sample-interval", po::value(&p.sample_interval)->default_value(p.sample_interval), "steps between observable samples [-]")
+        ("frame-interval", po::value(&p.frame_interval)->default_value(p.frame_interval), "steps between snapshot frames; 0: first and last only [-]")
+        ("window-start", po::value(&p.window_start)->default_value(p.window_start), "sampling window start [strain]")
+        ("window-end", po::value(&p.window_end)->default_value(p.window_end), "sampling window end [strain]")
+        ("profile-bins", po::value(&p.profile_bins)->default_value(p.profile_bins), "bins of V_x(y) for the kinetic stress; 0: about 2 d0 wide [-]")
+        ("threads", po::value(&p.threads)->default_value(p.threads), "OpenMP threads [-]")
+        ("out", po::value(&p.out)->default_value(p.out), "output run file (HDF5)");
+    return o;
+}
+
+std::string readScene(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot read the scene file");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    dem::RunParameters params;
+    std::string scene_path;
+    bool overwrite = false, quiet = false;
+    po::options_description cli("dem-sim [SCENE] [--key value ...]\n\nCommand-line options");
+    cli.add_options()
+        ("help,h", "print this help")
+        ("scene", po::value(&scene_path), "scene file (config-file syntax: key = value); also the first positional argument")
+        ("overwrite", po::bool_switch(&overwrite), "replace an existing output file")
+        ("quiet,q", po::bool_switch(&quiet), "no progress output");
+    po::options_description scene = sceneOptions(params);
+    po::options_description all;
+    all.add(cli).add(scene);
+    po::positional_options_description positional;
+    positional.add("scene", 1);
+
+    std::string scene_text;
+    try {
+        po::variables_map vm;
+        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+        if (vm.count("help")) {
+            std::cout << cli << "\n" << scene << "\n";
+            return 0;
+        }
+        if (vm.count("scene")) {
+            scene_path = vm["scene"].as<std::string>();
+            scene_text = readScene(scene_path);
+            std::istringstream in(scene_text);
+            try {
+                po::store(po::parse_config_file(in, scene, false), vm);
+            } catch (const po::error& e) {
+                throw std::runtime_error(scene_path + ": " + e.what());
+            }
+        }
+        po::notify(vm);
+        params.validate();
+    } catch (const std::exception& e) {
+        std::cerr << "dem-sim: error: " << e.what() << "\n";
+        return 2;
+    }
+
+    omp_set_num_threads(params.threads);
+    Progress progress(quiet);
+    dem::RunHooks hooks;
+    hooks.progress = [&](const std::string& phase, std::int64_t done, std::int64_t total) {
+        progress.update(phase, done, total);
+    };
+    hooks.warn = [&](const std::string& m) {
+        progress.finish();
+        std::cerr << "dem-sim: warning: " << m << "\n";
+    };
+    dem::RunFileMetadata meta{DEM_VERSION, DEM_BUILD_TYPE, scene_text};
+    try {
+        const dem::RunReport r = dem::runProtocol(params, meta, overwrite, hooks);
+        progress.finish();
+        std::printf("dem-sim %s  out=%s\n", DEM_VERSION, params.out.c_str());
+        if (r.already_complete) {
+            std::printf("already complete: %s holds this run at step %lld; nothing to do\n", params.out.c_str(),
+                        static_cast<long long>(r.steps_done));
+        } else {
+            std::printf("kernel: %s, threads: %d\n", r.kernel.c_str(), params.threads);
+            if (params.from_lammps.empty())
+                std::printf("prepared: %lld relaxation steps, KE/N = %.3g\n",
+                            static_cast<long long>(r.relaxation_steps), r.relaxed_kinetic_energy);
+            const double ps = static_cast<double>(r.steps_run);
+            std::printf("shear: %lld steps, strain %.6g, %lld list builds, %.2f s wall (%.3g steps/s)\n",
+                        static_cast<long long>(r.steps_done), r.last.strain,
+                        static_cast<long long>(r.neighbor_builds), r.wall_seconds,
+                        r.wall_seconds > 0 ? ps / r.wall_seconds : 0.0);
+        }
+        std::printf("window %.3g <= strain <= %.3g averages:\n", params.window_start, params.window_end);
+        for (const dem::WindowAverage& a : r.window)
+            std::printf("  %-28s %14.6e  (%zu samples)\n", a.name.c_str(), a.mean, a.samples);
+    } catch (const std::exception& e) {
+        progress.finish();
+        std::cerr << "dem-sim: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
