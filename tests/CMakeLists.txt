@@ -14,3 +14,11 @@ set(DEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy and h5py (Debi
 add_test(NAME lammps_crosscheck
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/crosscheck.py ${PROJECT_BINARY_DIR}
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/lammps-crosscheck)
+add_test(NAME cli_checks
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli.py ${PROJECT_BINARY_DIR}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/cli-checks)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py)
+  add_test(NAME schema_conformance
+           COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py ${PROJECT_BINARY_DIR}
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/schema-check)
+endif()

@@ -158,6 +158,7 @@ RunReport runProtocol(const RunParameters& params, const RunFileMetadata& meta, 
         writer.appendObservables(step, static_cast<double>(step) * params.dt, sim.observables());
         if (frame) writer.appendFrame(sim, sim.particlePressure());
     };
+    const auto shear_start = std::chrono::steady_clock::now();
     sim.setup(true);
     record(true);
     const auto frameDue = [&](std::int64_t step) {
@@ -176,6 +177,7 @@ RunReport runProtocol(const RunParameters& params, const RunFileMetadata& meta, 
     }
     writer.flush();
     file_writer.reset();
+    report.shear_wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - shear_start).count();
     report.steps_done = target;
     report.steps_run = target;
     report.neighbor_builds = sim.neighborList().buildCount();

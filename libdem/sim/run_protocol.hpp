@@ -31,7 +31,8 @@ struct RunReport {
     std::int64_t steps_run = 0;       ///< steps this invocation integrated
     std::int64_t relaxation_steps = 0;
     double relaxed_kinetic_energy = 0.0;
-    double wall_seconds = 0.0;
+    double wall_seconds = 0.0;        ///< whole invocation
+    double shear_wall_seconds = 0.0;  ///< set-up forces and shear steps only
     std::int64_t neighbor_builds = 0;
     std::string kernel;
     std::vector<WindowAverage> window; ///< averages over window-start <= strain <= window-end

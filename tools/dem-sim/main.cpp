@@ -120,11 +120,15 @@ int main(int argc, char** argv) {
             if (params.from_lammps.empty())
                 std::printf("prepared: %lld relaxation steps, KE/N = %.3g\n",
                             static_cast<long long>(r.relaxation_steps), r.relaxed_kinetic_energy);
-            const double ps = static_cast<double>(r.steps_run);
-            std::printf("shear: %lld steps, strain %.6g, %lld list builds, %.2f s wall (%.3g steps/s)\n",
+            const double steps = static_cast<double>(r.steps_run);
+            const double n = static_cast<double>(params.from_lammps.empty() ? params.n : 0);
+            std::printf("shear: %lld steps, strain %.6g, %lld list builds, %.2f s (%.3g steps/s", 
                         static_cast<long long>(r.steps_done), r.last.strain,
-                        static_cast<long long>(r.neighbor_builds), r.wall_seconds,
-                        r.wall_seconds > 0 ? ps / r.wall_seconds : 0.0);
+                        static_cast<long long>(r.neighbor_builds), r.shear_wall_seconds,
+                        r.shear_wall_seconds > 0 ? steps / r.shear_wall_seconds : 0.0);
+            if (n > 0 && r.shear_wall_seconds > 0)
+                std::printf(", %.3g particle-steps/s", steps * n / r.shear_wall_seconds);
+            std::printf("); whole run %.2f s\n", r.wall_seconds);
         }
         std::printf("window %.3g <= strain <= %.3g averages:\n", params.window_start, params.window_end);
         for (const dem::WindowAverage& a : r.window)

@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""End-to-end checks of dem-sim and dem-export as a user drives them.
+
+Bad input gets a one-line error naming the culprit and a non-zero exit; an existing output is never
+overwritten; repeating a finished command does no work; --steps 0 stores the initial frame with its
+forces and pressures; dem-export prints the documented CSV columns in full precision and writes
+LAMMPS data files that dem-sim reads back to the same state.
+
+Usage: check_cli.py BUILD_DIR [--workdir DIR]
+"""
+import argparse
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+failures = []
+
+
+def check(condition, what):
+    print(("ok   " if condition else "FAIL ") + what)
+    if not condition:
+        failures.append(what)
+
+
+def run(args, **kw):
+    return subprocess.run(args, capture_output=True, text=True, timeout=600, **kw)
+
+
+def digest(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build")
+    ap.add_argument("--workdir")
+    args = ap.parse_args()
+    build = os.path.abspath(args.build)
+    sim = os.path.join(build, "tools", "dem-sim")
+    export = os.path.join(build, "tools", "dem-export")
+    work = args.workdir or tempfile.mkdtemp(prefix="dem-cli-")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    os.chdir(work)
+
+    small = ["--N", "64", "--phi", "0.8", "--relax-ke", "1e-5", "-q"]
+
+    # --help lists every scene key with its default and unit.
+    h = run([sim, "--help"])
+    keys = ["N", "phi", "attraction", "shear-rate", "strain", "steps", "dt", "seed", "threads", "out",
+            "kn", "kt", "mu", "gamma-n", "from-lammps", "sample-interval", "frame-interval"]
+    check(h.returncode == 0 and all(f"--{k} arg (=" in h.stdout for k in keys if k not in ("from-lammps", "out"))
+          and "--from-lammps arg" in h.stdout and "--out arg (=run.h5)" in h.stdout,
+          "dem-sim --help lists every key with its default")
+    check("[sqrt(kn/m0)]" in h.stdout and "[d0]" in h.stdout, "dem-sim --help gives units")
+
+    # Bad input: one line on stderr naming the culprit, non-zero exit, no output file.
+    bad = {
+        "unknown key": (["--frobnicate", "1"], "frobnicate"),
+        "phi above 1": (["--phi", "1.2"], "phi"),
+        "phi zero": (["--phi", "0"], "phi"),
+        "negative attraction": (["--attraction", "-1e-3"], "attraction"),
+        "dt zero": (["--dt", "0"], "dt"),
+        "N below 2": (["--N", "1"], "N"),
+        "non-numeric value": (["--phi", "abc"], "phi"),
+        "missing data file": (["--from-lammps", "nope.data"], "nope.data"),
+        "friction without spring": (["--kt", "0"], "kt"),
+    }
+    for name, (extra, culprit) in bad.items():
+        out = f"bad-{name.replace(' ', '-')}.h5"
+        base = [] if "--N" in extra else ["--N", "64"]
+        r = run([sim, "--steps", "1", "--out", out, "-q"] + base + extra)
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        check(r.returncode != 0 and len(lines) == 1 and culprit in lines[0] and not os.path.exists(out),
+              f"bad input ({name}) -> one-line error naming '{culprit}': {lines[:1]}")
+
+    with open("unknown-key.cfg", "w") as f:
+        f.write("N = 64\nwobble = 3\n")
+    r = run([sim, "unknown-key.cfg", "--out", "x.h5", "-q"])
+    check(r.returncode != 0 and "unknown-key.cfg" in r.stderr and "wobble" in r.stderr,
+          "unknown scene-file key names the file and the key")
+
+    malformed = {
+        "no atoms count": "title\n\n0 10 xlo xhi\n0 10 ylo yhi\n",
+        "short Atoms row": "title\n\n2 atoms\n1 atom types\n0 10 xlo xhi\n0 10 ylo yhi\n\nAtoms # sphere\n\n1 1 1 1 0.5 0.5\n2 1 1 1 3 3 0\n",
+        "count mismatch": "title\n\n3 atoms\n1 atom types\n0 10 xlo xhi\n0 10 ylo yhi\n\nAtoms # sphere\n\n1 1 1 1 0.5 0.5 0\n2 1 1 1 3 3 0\n",
+        "not a number": "title\n\n2 atoms\n1 atom types\n0 10 xlo xhi\n0 10 ylo yhi\n\nAtoms # sphere\n\n1 1 1 1 0.5 zz 0\n2 1 1 1 3 3 0\n",
+        "wrong atom style": "title\n\n2 atoms\n1 atom types\n0 10 xlo xhi\n0 10 ylo yhi\n\nAtoms # atomic\n\n1 1 0.5 0.5 0\n2 1 3 3 0\n",
+    }
+    for name, text in malformed.items():
+        path = name.replace(" ", "-") + ".data"
+        with open(path, "w") as f:
+            f.write(text)
+        r = run([sim, "--from-lammps", path, "--steps", "1", "--out", path + ".h5", "-q"])
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        check(r.returncode != 0 and len(lines) == 1 and path in lines[0] and not os.path.exists(path + ".h5"),
+              f"malformed data file ({name}) -> one-line error naming the file: {lines[:1]}")
+
+    # --steps 0: the initial frame with forces and pressures.
+    r = run([sim] + small + ["--attraction", "1e-3", "--steps", "0", "--out", "zero.h5"])
+    check(r.returncode == 0, "--steps 0 runs")
+    with h5py.File("zero.h5", "r") as f:
+        pos = f["particles/all/position/value"]
+        check(pos.shape == (1, 64, 3), "--steps 0 stores exactly one frame of 64 particles")
+        check(np.any(f["particles/all/force/value"][0] != 0) and np.any(f["particles/all/pressure/value"][0] != 0),
+              "the initial frame carries forces and pressures")
+
+    # A run, then the same command again: nothing is overwritten and no work is done.
+    cmd = [sim] + small + ["--attraction", "1e-3", "--shear-rate", "1e-2", "--steps", "300",
+                           "--sample-interval", "100", "--frame-interval", "200", "--out", "run.h5"]
+    r = run(cmd)
+    check(r.returncode == 0, "a short sheared cohesive run finishes")
+    before = digest("run.h5")
+    r2 = run(cmd)
+    check(r2.returncode == 0 and "already complete" in r2.stdout and digest("run.h5") == before,
+          "repeating a finished command does no work and leaves the file untouched")
+    r3 = run([sim] + small + ["--attraction", "2e-3", "--steps", "300", "--out", "run.h5"])
+    check(r3.returncode != 0 and "run.h5" in r3.stderr and digest("run.h5") == before,
+          "a different run refuses to overwrite an existing file")
+    with h5py.File("run.h5", "r") as f:
+        steps = list(f["particles/all/position/step"][:])
+        check(steps == [0, 200, 300], f"frames at 0, every frame-interval, and the last step: {steps}")
+        obs_steps = list(f["observables/shear_stress/step"][:])
+        check(obs_steps == [0, 100, 200, 300], f"samples at 0, every sample-interval, and the last step: {obs_steps}")
+
+    # dem-export CSV: columns, one row per particle sorted by id, full precision.
+    r = run([export, "run.h5", "--frame", "last", "--format", "csv"])
+    lines = r.stdout.splitlines()
+    check(r.returncode == 0 and lines[0] == "id,type,diameter,x,y,vx,vy,omega,fx,fy,torque,pressure",
+          "dem-export csv header")
+    rows = [l.split(",") for l in lines[1:]]
+    ids = [int(row[0]) for row in rows]
+    check(len(rows) == 64 and ids == sorted(ids), "dem-export csv: one row per particle, sorted by id")
+    with h5py.File("run.h5", "r") as f:
+        x_stored = f["particles/all/position/value"][-1][:, 0]
+    check(np.array_equal(np.array([float(row[3]) for row in rows]), x_stored),
+          "dem-export csv round-trips positions bit for bit")
+    r = run([export, "run.h5", "--frame", "7"])
+    check(r.returncode != 0 and "frame 7" in r.stderr, "dem-export of a missing frame names it")
+    r = run([export, "nope.h5"])
+    check(r.returncode != 0 and "nope.h5" in r.stderr, "dem-export of a missing file names it")
+    with open("garbage.h5", "wb") as f:
+        f.write(b"\x89HDF\r\n\x1a\n" + os.urandom(2000))
+    r = run([export, "garbage.h5"])
+    check(r.returncode != 0 and "garbage.h5" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+          "dem-export of a corrupt file gives a one-line error")
+
+    # LAMMPS data round trip: export, start from it with --steps 0, export again.
+    r = run([export, "run.h5", "--format", "lammps-data", "--out", "state.data"])
+    check(r.returncode == 0, "dem-export lammps-data")
+    r = run([export, "run.h5", "--format", "lammps-data", "--out", "state.data"])
+    check(r.returncode != 0 and "state.data" in r.stderr, "dem-export never overwrites its --out")
+    r = run([sim, "--from-lammps", "state.data", "--attraction", "1e-3", "--shear-rate", "1e-2", "--steps", "0",
+             "--out", "back.h5", "-q"])
+    check(r.returncode == 0, "dem-sim --from-lammps reads the exported data file")
+    a = run([export, "run.h5", "--format", "csv"]).stdout.splitlines()
+    b = run([export, "back.h5", "--format", "csv"]).stdout.splitlines()
+    cols = lambda lines, k: [l.split(",")[k] for l in lines[1:]]
+    check(all(cols(a, k) == cols(b, k) for k in range(0, 8)),
+          "id, type, diameter, positions, velocities and spins survive the LAMMPS data round trip exactly")
+    with h5py.File("run.h5", "r") as f, h5py.File("back.h5", "r") as g:
+        m1, m2 = f["particles/all/mass"][:], g["particles/all/mass"][:]
+        check(np.max(np.abs(m1 - m2) / m1) < 1e-15, "masses survive the density conversion to round-off")
+        off1 = f["particles/all/box/lees_edwards/offset/value"][-1]
+        off2 = g["particles/all/box/lees_edwards/offset/value"][0]
+        check(abs(off1 - off2) < 1e-12, f"the Lees-Edwards offset survives as the tilt ({off1} vs {off2})")
+
+    if failures:
+        print(f"{len(failures)} failed")
+        return 1
+    print("CLI checks: all passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,64 @@
+#pragma once
+// Small builders shared by the unit tests: explicit disk sets and simulations around them.
+// Units d0 = m0 = kn = 1; a disk of diameter d has mass d^2 unless a mass is given.
+#include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/params/model_parameters.hpp"
+#include "libdem/sim/simulation.hpp"
+#include "libdem/state/particles.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace demtest {
+
+struct Disk {
+    double d;
+    double x, y;
+    double vx = 0.0, vy = 0.0, omega = 0.0;
+    double mass = -1.0; ///< negative: d^2
+};
+
+/// Particles with ids 1..N in the given order.
+inline dem::Particles makeParticles(const std::vector<Disk>& disks) {
+    dem::Particles p;
+    p.resize(disks.size());
+    for (std::size_t i = 0; i < disks.size(); ++i) {
+        const Disk& k = disks[i];
+        p.id[i] = static_cast<std::int64_t>(i) + 1;
+        p.type[i] = k.d > 1.0 ? 2 : 1;
+        p.radius[i] = 0.5 * k.d;
+        p.mass[i] = k.mass > 0.0 ? k.mass : k.d * k.d;
+        p.x[i] = k.x;
+        p.y[i] = k.y;
+        p.vx[i] = k.vx;
+        p.vy[i] = k.vy;
+        p.omega[i] = k.omega;
+    }
+    return p;
+}
+
+inline dem::ContactParameters contactParameters(double kn, double kt, double mu, double gamma_n,
+                                                double attraction) {
+    dem::ContactParameters c;
+    c.kn = kn;
+    c.kt = kt;
+    c.mu = mu;
+    c.gamma_n = gamma_n;
+    c.attraction = attraction;
+    return c;
+}
+
+inline dem::SimulationSettings settingsWithSkin(double skin, int profile_bins = 0) {
+    dem::SimulationSettings s;
+    s.skin = skin;
+    s.profile_bins = profile_bins;
+    return s;
+}
+
+/// |a - b| <= rel * max(|a|, |b|), with an absolute floor for values that should be zero.
+inline bool closeRel(double a, double b, double rel, double abs_floor = 0.0) {
+    return std::fabs(a - b) <= rel * std::fmax(std::fabs(a), std::fabs(b)) + abs_floor;
+}
+
+} // namespace demtest
