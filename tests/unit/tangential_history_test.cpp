@@ -114,13 +114,13 @@ TEST(TangentialHistory, SpringResetsWhenPairSeparates) {
     dem::Simulation sim = makeSlidingPair(frictional(kt, mu));
     sim.setup(false);
     const double per_step = kt * kVt * kDt;
-    for (int k = 0; k < 30; ++k) sim.step(false);
-    ASSERT_TRUE(demtest::closeRel(contactForces(sim).ft, 30 * per_step, 1e-10));
+    for (int k = 0; k < 20; ++k) sim.step(false);
+    ASSERT_TRUE(demtest::closeRel(contactForces(sim).ft, 20 * per_step, 1e-10));
 
     // Still touching at a smaller overlap: the spring is kept (and is now below the lower cap).
     placeJAt(sim, 1.15);
     sim.step(false);
-    EXPECT_TRUE(demtest::closeRel(contactForces(sim).ft, 31 * per_step, 1e-9)) << contactForces(sim).ft;
+    EXPECT_TRUE(demtest::closeRel(contactForces(sim).ft, 21 * per_step, 1e-9)) << contactForces(sim).ft;
     ASSERT_FALSE(sim.exportHistory().empty());
 
     // Separated (r > d_ij, still in the neighbour list): no force, and every spring is exactly zero.
