@@ -169,6 +169,7 @@ std::string readStringAttribute(hid_t obj, const std::string& name) {
         char* value = nullptr;
         Handle mt(H5Tcopy(H5T_C_S1));
         H5Tset_size(mt.id(), H5T_VARIABLE);
+        H5Tset_cset(mt.id(), H5Tget_cset(t.id()));
         checkStatus(H5Aread(a.id(), mt.id(), &value), obj, "cannot read attribute '" + name + "'");
         std::string s = value ? value : "";
         H5free_memory(value);
@@ -249,7 +250,7 @@ void writeStringDataset(hid_t loc, const std::string& name, const std::string& t
 }
 
 Series Series::create(hid_t loc, const std::string& name, hid_t mem_type,
-                      const std::vector<hsize_t>& tail, hsize_t chunk_rows) {
+                      const std::vector<hsize_t>& tail, hsize_t chunk_rows, bool checksum) {
     Series s;
     s.mem_type_ = mem_type;
     s.tail_ = tail;
@@ -262,6 +263,8 @@ Series Series::create(hid_t loc, const std::string& name, hid_t mem_type,
     Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()));
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
     H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
+    // Checksummed chunks: a corrupted file reads as an error, never as silently wrong numbers.
+    if (checksum) H5Pset_fletcher32(dcpl.id());
     s.dataset_ = Handle(check(H5Dcreate2(loc, name.c_str(), mem_type, space.id(), H5P_DEFAULT, dcpl.id(),
                                          H5P_DEFAULT),
                               loc, "cannot create dataset '" + name + "'"));
@@ -279,8 +282,36 @@ Series Series::open(hid_t loc, const std::string& name, hid_t mem_type) {
     return s;
 }
 
-void Series::append(const void* row) {
-    std::vector<hsize_t> dims{rows_ + 1}, start{rows_}, count{1};
+Series Series::createStrings(hid_t loc, const std::string& name) {
+    Handle t(H5Tcopy(H5T_C_S1));
+    H5Tset_size(t.id(), H5T_VARIABLE);
+    H5Tset_cset(t.id(), H5T_CSET_UTF8);
+    // HDF5 filters cannot apply to variable-length data: string series carry no checksum.
+    Series s = create(loc, name, t.id(), {}, 64, false);
+    s.mem_type_ = t.id();
+    s.owned_type_ = std::move(t);
+    return s;
+}
+
+Series Series::openStrings(hid_t loc, const std::string& name) {
+    Handle t(H5Tcopy(H5T_C_S1));
+    H5Tset_size(t.id(), H5T_VARIABLE);
+    H5Tset_cset(t.id(), H5T_CSET_UTF8);
+    Series s = open(loc, name, t.id());
+    s.owned_type_ = std::move(t);
+    return s;
+}
+
+void Series::appendString(const std::string& text) {
+    const char* p = text.c_str();
+    append(&p);
+}
+
+void Series::append(const void* row) { appendRows(row, 1); }
+
+void Series::appendRows(const void* data, hsize_t rows) {
+    if (rows == 0) return;
+    std::vector<hsize_t> dims{rows_ + rows}, start{rows_}, count{rows};
     for (hsize_t t : tail_) {
         dims.push_back(t);
         start.push_back(0);
@@ -291,9 +322,9 @@ void Series::append(const void* row) {
     Handle file_space(H5Dget_space(d));
     H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
     Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
-    checkStatus(H5Dwrite(d, mem_type_, mem_space.id(), file_space.id(), H5P_DEFAULT, row), d,
-                "cannot append to dataset");
-    ++rows_;
+    checkStatus(H5Dwrite(d, mem_type_, mem_space.id(), file_space.id(), H5P_DEFAULT, data), d,
+                "cannot append to dataset (disk full?)");
+    rows_ += rows;
 }
 
 std::vector<hsize_t> dimensions(hid_t dataset) {
@@ -334,6 +365,63 @@ std::string readStringDataset(hid_t loc, const std::string& path) {
                 "cannot read dataset '" + path + "'");
     s.resize(std::strlen(s.c_str()));
     return s;
+}
+
+template <class T>
+static std::vector<T> readRows(hid_t loc, const std::string& path, hsize_t first, hsize_t rows, hid_t type) {
+    Handle d = openDataset(loc, path);
+    std::vector<hsize_t> dims = dimensions(d.id());
+    if (dims.empty() || first + rows > dims[0])
+        fail(loc, "dataset '" + path + "' has no rows " + std::to_string(first) + ".." + std::to_string(first + rows));
+    std::vector<hsize_t> start(dims.size(), 0), count = dims;
+    start[0] = first;
+    count[0] = rows;
+    std::size_t n = rows;
+    for (std::size_t k = 1; k < dims.size(); ++k) n *= dims[k];
+    std::vector<T> v(n);
+    if (n == 0) return v;
+    Handle fs(H5Dget_space(d.id()));
+    H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    Handle ms(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
+    checkStatus(H5Dread(d.id(), type, ms.id(), fs.id(), H5P_DEFAULT, v.data()), loc,
+                "cannot read rows of '" + path + "' (corrupt data?)");
+    return v;
+}
+
+std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count) {
+    return readRows<double>(loc, path, first, count, H5T_NATIVE_DOUBLE);
+}
+std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count) {
+    return readRows<std::int64_t>(loc, path, first, count, H5T_NATIVE_INT64);
+}
+
+std::vector<std::string> readStrings(hid_t loc, const std::string& path) {
+    Handle d = openDataset(loc, path);
+    Handle t(H5Dget_type(d.id()));
+    if (H5Tget_class(t.id()) != H5T_STRING) fail(loc, "dataset '" + path + "' is not a string series");
+    std::vector<hsize_t> dims = dimensions(d.id());
+    if (dims.size() != 1) fail(loc, "dataset '" + path + "' is not 1-D");
+    std::vector<std::string> out;
+    if (dims[0] == 0) return out;
+    if (H5Tis_variable_str(t.id()) > 0) {
+        Handle mt(H5Tcopy(H5T_C_S1));
+        H5Tset_size(mt.id(), H5T_VARIABLE);
+        H5Tset_cset(mt.id(), H5Tget_cset(t.id()));
+        std::vector<char*> raw(dims[0], nullptr);
+        checkStatus(H5Dread(d.id(), mt.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), loc,
+                    "cannot read strings of '" + path + "'");
+        for (char* c : raw) {
+            out.emplace_back(c ? c : "");
+            H5free_memory(c);
+        }
+    } else {
+        const std::size_t width = H5Tget_size(t.id());
+        std::string buffer(width * dims[0], '\0');
+        checkStatus(H5Dread(d.id(), t.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), loc,
+                    "cannot read strings of '" + path + "'");
+        for (hsize_t k = 0; k < dims[0]; ++k) out.emplace_back(buffer.c_str() + k * width);
+    }
+    return out;
 }
 
 std::vector<double> readDoubleRow(hid_t loc, const std::string& path, hsize_t row) {

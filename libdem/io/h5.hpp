@@ -81,15 +81,22 @@ class Series {
 public:
     Series() = default;
     static Series create(hid_t loc, const std::string& name, hid_t mem_type,
-                         const std::vector<hsize_t>& tail, hsize_t chunk_rows);
+                         const std::vector<hsize_t>& tail, hsize_t chunk_rows, bool checksum = true);
     static Series open(hid_t loc, const std::string& name, hid_t mem_type);
+    /// A 1-D series of variable-length UTF-8 strings.
+    static Series createStrings(hid_t loc, const std::string& name);
+    static Series openStrings(hid_t loc, const std::string& name);
     /// Append one row of prod(tail) elements.
     void append(const void* row);
+    void appendString(const std::string& text);
+    /// Append `rows` rows at once (contiguous).
+    void appendRows(const void* data, hsize_t rows);
     hsize_t rows() const { return rows_; }
     hid_t id() const { return dataset_.id(); }
 
 private:
     Handle dataset_;
+    Handle owned_type_; ///< the string type, when this series owns one
     hid_t mem_type_ = H5I_INVALID_HID;
     std::vector<hsize_t> tail_;
     hsize_t rows_ = 0;
@@ -101,5 +108,10 @@ std::vector<std::int64_t> readInts(hid_t loc, const std::string& path);
 std::string readStringDataset(hid_t loc, const std::string& path);
 /// One leading-dimension row of a double dataset (shape [rows, ...]).
 std::vector<double> readDoubleRow(hid_t loc, const std::string& path, hsize_t row);
+/// Rows [first, first + count) of a dataset, as doubles or int64.
+std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count);
+std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count);
+/// Every element of a 1-D string dataset (fixed or variable length).
+std::vector<std::string> readStrings(hid_t loc, const std::string& path);
 
 } // namespace dem::h5

@@ -1,44 +1,112 @@
 #include "libdem/io/run_file.hpp"
 
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fcntl.h>
+#include <filesystem>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace dem {
 namespace {
 
-const char* const kLeesEdwards = "/particles/all/box/lees_edwards";
+const char* const kFrameStep = "/particles/all/position/step";
+const char* const kFrameTime = "/particles/all/position/time";
+constexpr int kStateColumns = 8; // x y vx vy omega fx fy torque
+constexpr int kBoxColumns = 8;   // lx ly xlo ylo shear_rate dt reference_offset reference_strain
+
+/// Time-dependent frame elements: name under /particles/all and trailing shape (N = 0 marker).
+struct FrameElement {
+    const char* name;
+    int width; ///< values per particle; 0 for a box element of fixed shape
+};
+const FrameElement kParticleElements[] = {{"position", 3}, {"velocity", 3}, {"force", 3},
+                                          {"omega", 1},    {"torque", 1},   {"pressure", 1}};
+const char* const kBoxElements[] = {"box/edges", "box/lees_edwards/offset",
+                                    "box/lees_edwards/shear_velocity"};
+const char* const kCheckpointDoubles[] = {"time", "strain"};
+const char* const kEventStrings[] = {"wall_clock", "kind", "detail"};
 
 void writeParameter(hid_t group, const NamedParameter& p) {
-    std::visit([&](const auto& v) {
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, std::string>)
-            h5::writeAttribute(group, p.name, v);
-        else
-            h5::writeAttribute(group, p.name, v);
-    }, p.value);
+    std::visit([&](const auto& v) { h5::writeAttribute(group, p.name, v); }, p.value);
+}
+
+void syncPath(const std::string& path, bool directory) {
+    const int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+    if (fd < 0) throw h5::H5Error(path + ": cannot open for sync");
+    const int rc = ::fsync(fd);
+    ::close(fd);
+    if (rc != 0 && !directory) throw h5::H5Error(path + ": fsync failed (disk full?)");
+}
+
+std::string parentDirectory(const std::string& path) {
+    const std::filesystem::path p = std::filesystem::absolute(path).parent_path();
+    return p.empty() ? std::string(".") : p.string();
 }
 
 } // namespace
 
-RunFileWriter::TimeSeries RunFileWriter::makeSeries(hid_t group, const std::string& name,
-                                                    const std::vector<hsize_t>& tail,
-                                                    hsize_t chunk_rows) {
-    h5::Handle g = h5::createGroup(group, name);
-    TimeSeries s;
-    s.step = h5::Series::create(g.id(), "step", H5T_NATIVE_INT64, {}, 1024);
-    s.time = h5::Series::create(g.id(), "time", H5T_NATIVE_DOUBLE, {}, 1024);
-    s.value = h5::Series::create(g.id(), "value", H5T_NATIVE_DOUBLE, tail, chunk_rows);
-    return s;
+std::string jsonEscape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+        case '"': out += "\\\""; break;
+        case '\\': out += "\\\\"; break;
+        case '\n': out += "\\n"; break;
+        case '\t': out += "\\t"; break;
+        case '\r': out += "\\r"; break;
+        default:
+            if (static_cast<unsigned char>(c) < 0x20) {
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\u%04x", c);
+                out += buf;
+            } else {
+                out += c;
+            }
+        }
+    }
+    return out;
+}
+
+std::string utcNow() {
+    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+RunFileWriter::RunFileWriter(std::string path, h5::Handle file) : path_(std::move(path)), file_(std::move(file)) {}
+
+RunFileWriter::RunFileWriter(RunFileWriter&& o) noexcept
+    : path_(std::move(o.path_)), file_(std::move(o.file_)), n_(o.n_),
+      frame_series_(std::move(o.frame_series_)), observable_series_(std::move(o.observable_series_)),
+      checkpoint_series_(std::move(o.checkpoint_series_)), event_series_(std::move(o.event_series_)) {}
+
+RunFileWriter::~RunFileWriter() {
+    if (!file_.valid()) return;
+    closeSeries();
+    file_.close();
+    std::error_code ec;
+    std::filesystem::remove(workPath(), ec);
 }
 
 RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& params,
                              const RunFileMetadata& meta, const Simulation& sim)
-    : path_(path), n_(sim.particles().size()), file_(h5::createFile(path)) {
+    : path_(path) {
+    if (std::filesystem::exists(path)) throw h5::H5Error(path + ": exists; refusing to overwrite");
+    std::error_code ec;
+    std::filesystem::remove(workPath(), ec); // a stale private copy of a crashed writer
+    file_ = h5::createFile(workPath());
+    n_ = sim.particles().size();
     const hid_t f = file_.id();
     {
         h5::Handle h5md = h5::createGroup(f, "h5md");
         h5::writeAttribute(h5md.id(), "version", std::vector<int>{1, 1});
         h5::Handle author = h5::createGroup(h5md.id(), "author");
-        h5::writeAttribute(author.id(), "name", std::string("dem2d user"));
+        h5::writeAttribute(author.id(), "name", meta.author.empty() ? std::string("unknown") : meta.author);
         h5::Handle creator = h5::createGroup(h5md.id(), "creator");
         h5::writeAttribute(creator.id(), "name", std::string("dem2d"));
         h5::writeAttribute(creator.id(), "version", meta.creator_version);
@@ -64,25 +132,114 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     for (std::size_t i = 0; i < n_; ++i) diameter[i] = 2.0 * p.radius[i];
     h5::writeDataset(all.id(), "diameter", diameter, {n_});
     h5::writeDataset(all.id(), "mass", p.mass, {n_});
+    const hsize_t n = n_;
+    auto createValue = [&](const std::string& group, const std::vector<hsize_t>& tail, hsize_t chunk, bool own_clock) {
+        h5::Handle g = h5::createGroup(f, group);
+        if (own_clock) {
+            h5::Series::create(g.id(), "step", H5T_NATIVE_INT64, {}, 1024);
+            h5::Series::create(g.id(), "time", H5T_NATIVE_DOUBLE, {}, 1024);
+        } else {
+            // H5MD: elements sampled with the positions share their step and time by hard link.
+            if (H5Lcreate_hard(f, kFrameStep, g.id(), "step", H5P_DEFAULT, H5P_DEFAULT) < 0 ||
+                H5Lcreate_hard(f, kFrameTime, g.id(), "time", H5P_DEFAULT, H5P_DEFAULT) < 0)
+                throw h5::H5Error(workPath() + ": cannot link step/time of " + group);
+        }
+        h5::Series::create(g.id(), "value", H5T_NATIVE_DOUBLE, tail, chunk);
+    };
+    for (const FrameElement& e : kParticleElements) {
+        std::vector<hsize_t> tail{n};
+        if (e.width > 1) tail.push_back(static_cast<hsize_t>(e.width));
+        createValue(std::string(kParticleGroup) + "/" + e.name, tail, 1, std::string(e.name) == "position");
+    }
     {
         h5::Handle box = h5::createGroup(all.id(), "box");
         h5::writeAttribute(box.id(), "dimension", static_cast<std::int64_t>(3));
         h5::writeAttribute(box.id(), "boundary", std::vector<std::string>{"periodic", "periodic", "none"});
         h5::writeAttribute(box.id(), "origin_x", sim.box().xlo());
         h5::writeAttribute(box.id(), "origin_y", sim.box().ylo());
-        frame_series_["box/edges"] = makeSeries(box.id(), "edges", {3, 3}, 64);
         h5::Handle le = h5::createGroup(box.id(), "lees_edwards");
         h5::writeAttribute(le.id(), "shear_direction", static_cast<std::int64_t>(0));
         h5::writeAttribute(le.id(), "shear_plane_normal", static_cast<std::int64_t>(1));
-        frame_series_["box/lees_edwards/offset"] = makeSeries(le.id(), "offset", {}, 64);
-        frame_series_["box/lees_edwards/shear_velocity"] = makeSeries(le.id(), "shear_velocity", {}, 64);
     }
-    const hsize_t n = n_;
-    for (const char* name : {"position", "velocity", "force"}) frame_series_[name] = makeSeries(all.id(), name, {n, 3}, 1);
-    for (const char* name : {"omega", "torque", "pressure"}) frame_series_[name] = makeSeries(all.id(), name, {n}, 1);
+    createValue(std::string(kParticleGroup) + "/box/edges", {3, 3}, 64, false);
+    createValue(std::string(kParticleGroup) + "/box/lees_edwards/offset", {}, 64, false);
+    createValue(std::string(kParticleGroup) + "/box/lees_edwards/shear_velocity", {}, 64, false);
+    for (const std::string& name : observableNames()) createValue("/observables/" + name, {}, 1024, true);
 
-    h5::Handle obs = h5::createGroup(f, "observables");
-    for (const std::string& name : observableNames()) observable_series_.push_back(makeSeries(obs.id(), name, {}, 1024));
+    h5::Handle cp = h5::createGroup(f, "checkpoints");
+    h5::writeAttribute(cp.id(), "integrator_phase",
+                       std::string("after the second half-kick: x, v, omega at t_n; f, tau of x_n with v_(n-1/2)"));
+    h5::writeAttribute(cp.id(), "random_state",
+                       std::string("none: the shear run draws no random numbers (placement used /parameters@seed)"));
+    h5::Series::create(cp.id(), "step", H5T_NATIVE_INT64, {}, 64);
+    for (const char* name : kCheckpointDoubles) h5::Series::create(cp.id(), name, H5T_NATIVE_DOUBLE, {}, 64);
+    h5::Series::create(cp.id(), "box", H5T_NATIVE_DOUBLE, {kBoxColumns}, 64);
+    h5::Series::create(cp.id(), "box_reference_step", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp.id(), "state", H5T_NATIVE_DOUBLE, {n, kStateColumns}, 1);
+    h5::Series::create(cp.id(), "contact_first", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp.id(), "contact_count", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp.id(), "contact_ids", H5T_NATIVE_INT64, {2}, 4096);
+    h5::Series::create(cp.id(), "contact_springs", H5T_NATIVE_DOUBLE, {2}, 4096);
+    h5::Series::create(cp.id(), "frames", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp.id(), "samples", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::createStrings(cp.id(), "parameters");
+
+    h5::Handle ev = h5::createGroup(f, "events");
+    h5::Series::create(ev.id(), "step", H5T_NATIVE_INT64, {}, 256);
+    h5::Series::create(ev.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
+    for (const char* name : kEventStrings) h5::Series::createStrings(ev.id(), name);
+    openSeries();
+}
+
+void RunFileWriter::openSeries() {
+    const hid_t f = file_.id();
+    frame_series_.clear();
+    observable_series_.clear();
+    checkpoint_series_.clear();
+    event_series_.clear();
+    n_ = static_cast<std::size_t>(h5::dimensions(h5::openDataset(f, std::string(kParticleGroup) + "/id").id()).at(0));
+    auto open = [&](const std::string& group, bool own_clock) {
+        TimeSeries t;
+        if (own_clock) {
+            t.step = h5::Series::open(f, group + "/step", H5T_NATIVE_INT64);
+            t.time = h5::Series::open(f, group + "/time", H5T_NATIVE_DOUBLE);
+        }
+        t.value = h5::Series::open(f, group + "/value", H5T_NATIVE_DOUBLE);
+        return t;
+    };
+    for (const FrameElement& e : kParticleElements)
+        frame_series_[e.name] = open(std::string(kParticleGroup) + "/" + e.name, std::string(e.name) == "position");
+    for (const char* name : kBoxElements) frame_series_[name] = open(std::string(kParticleGroup) + "/" + name, false);
+    for (const std::string& name : observableNames()) observable_series_.push_back(open("/observables/" + name, true));
+    const std::string cp = "/checkpoints/";
+    checkpoint_series_["step"] = h5::Series::open(f, cp + "step", H5T_NATIVE_INT64);
+    for (const char* name : kCheckpointDoubles) checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    for (const char* name : {"box", "state", "contact_springs"})
+        checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    for (const char* name : {"box_reference_step", "contact_first", "contact_count", "contact_ids", "frames", "samples"})
+        checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_INT64);
+    checkpoint_series_["parameters"] = h5::Series::openStrings(f, cp + "parameters");
+    event_series_["step"] = h5::Series::open(f, "/events/step", H5T_NATIVE_INT64);
+    event_series_["time"] = h5::Series::open(f, "/events/time", H5T_NATIVE_DOUBLE);
+    for (const char* name : kEventStrings) event_series_[name] = h5::Series::openStrings(f, std::string("/events/") + name);
+}
+
+RunFileWriter RunFileWriter::append(const std::string& path) {
+    {
+        RunFileReader check(path); // validates the schema before anything is copied
+    }
+    const std::string work = path + ".partial";
+    std::error_code ec;
+    std::filesystem::remove(work, ec);
+    try {
+        std::filesystem::copy_file(path, work);
+    } catch (const std::exception& e) {
+        std::filesystem::remove(work, ec);
+        throw h5::H5Error(work + ": cannot make the working copy (" + e.what() + ")");
+    }
+    RunFileWriter w(path, h5::openFile(work, true));
+    w.openSeries();
+    return w;
 }
 
 void RunFileWriter::recordPreparation(std::int64_t relaxation_steps, double ke) {
@@ -96,7 +253,9 @@ void RunFileWriter::appendFrame(const Simulation& sim, const std::vector<double>
     const LeesEdwardsBox& box = sim.box();
     const std::int64_t step = box.step();
     const double time = static_cast<double>(step) * box.dt();
-    auto add = [&](const char* name, const void* row) { frame_series_.at(name).append(step, time, row); };
+    TimeSeries& position = frame_series_.at("position");
+    position.step.append(&step);
+    position.time.append(&time);
     std::vector<double> xyz(3 * n_);
     auto pack = [&](const std::vector<double>& a, const std::vector<double>& b) {
         for (std::size_t i = 0; i < n_; ++i) {
@@ -106,6 +265,7 @@ void RunFileWriter::appendFrame(const Simulation& sim, const std::vector<double>
         }
         return xyz.data();
     };
+    auto add = [&](const char* name, const void* row) { frame_series_.at(name).value.append(row); };
     add("position", pack(p.x, p.y));
     add("velocity", pack(p.vx, p.vy));
     add("force", pack(p.fx, p.fy));
@@ -118,15 +278,123 @@ void RunFileWriter::appendFrame(const Simulation& sim, const std::vector<double>
     const double offset = box.offset(), shear_velocity = box.shearVelocity();
     add("box/lees_edwards/offset", &offset);
     add("box/lees_edwards/shear_velocity", &shear_velocity);
+    appendEvent(step, time, "snapshot",
+                "{\"frame\": " + std::to_string(position.value.rows() - 1) + "}");
 }
 
 void RunFileWriter::appendObservables(std::int64_t step, double time, const Observables& o) {
     const std::vector<double> values = flatten(o);
-    for (std::size_t k = 0; k < values.size(); ++k) observable_series_[k].append(step, time, &values[k]);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+        observable_series_[k].step.append(&step);
+        observable_series_[k].time.append(&time);
+        observable_series_[k].value.append(&values[k]);
+    }
 }
 
-void RunFileWriter::flush() {
-    if (H5Fflush(file_.id(), H5F_SCOPE_GLOBAL) < 0) throw h5::H5Error(path_ + ": flush failed (disk full?)");
+void RunFileWriter::appendEvent(std::int64_t step, double time, const std::string& kind,
+                                const std::string& detail_json) {
+    event_series_.at("step").append(&step);
+    event_series_.at("time").append(&time);
+    event_series_.at("wall_clock").appendString(utcNow());
+    event_series_.at("kind").appendString(kind);
+    event_series_.at("detail").appendString(detail_json);
+}
+
+std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunParameters& params) {
+    const Particles& p = sim.particles();
+    const LeesEdwardsBox& box = sim.box();
+    const std::int64_t step = box.step();
+    const double time = static_cast<double>(step) * box.dt();
+    const double strain = box.strain();
+    auto& cs = checkpoint_series_;
+    const std::int64_t index = static_cast<std::int64_t>(cs.at("step").rows());
+    cs.at("step").append(&step);
+    cs.at("time").append(&time);
+    cs.at("strain").append(&strain);
+    const double box_row[kBoxColumns] = {box.lx(), box.ly(), box.xlo(), box.ylo(), box.shearRate(),
+                                         box.dt(), box.referenceOffset(), box.referenceStrain()};
+    cs.at("box").append(box_row);
+    const std::int64_t ref_step = box.referenceStep();
+    cs.at("box_reference_step").append(&ref_step);
+    std::vector<double> state(n_ * kStateColumns);
+    for (std::size_t i = 0; i < n_; ++i) {
+        double* row = &state[i * kStateColumns];
+        row[0] = p.x[i];
+        row[1] = p.y[i];
+        row[2] = p.vx[i];
+        row[3] = p.vy[i];
+        row[4] = p.omega[i];
+        row[5] = p.fx[i];
+        row[6] = p.fy[i];
+        row[7] = p.torque[i];
+    }
+    cs.at("state").append(state.data());
+    const std::vector<ContactRecord> contacts = sim.exportHistory();
+    const std::int64_t first = static_cast<std::int64_t>(cs.at("contact_ids").rows());
+    const std::int64_t count = static_cast<std::int64_t>(contacts.size());
+    std::vector<std::int64_t> ids(2 * contacts.size());
+    std::vector<double> springs(2 * contacts.size());
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        ids[2 * k] = contacts[k].id_i;
+        ids[2 * k + 1] = contacts[k].id_j;
+        springs[2 * k] = contacts[k].sx;
+        springs[2 * k + 1] = contacts[k].sy;
+    }
+    cs.at("contact_ids").appendRows(ids.data(), contacts.size());
+    cs.at("contact_springs").appendRows(springs.data(), contacts.size());
+    cs.at("contact_first").append(&first);
+    cs.at("contact_count").append(&count);
+    const std::int64_t frames = static_cast<std::int64_t>(frame_series_.at("position").step.rows());
+    const std::int64_t samples = static_cast<std::int64_t>(observable_series_.front().step.rows());
+    cs.at("frames").append(&frames);
+    cs.at("samples").append(&samples);
+    cs.at("parameters").appendString(parametersToText(params));
+    appendEvent(step, time, "checkpoint",
+                "{\"checkpoint\": " + std::to_string(index) + ", \"contacts\": " + std::to_string(count) + "}");
+    return index;
+}
+
+void RunFileWriter::closeSeries() {
+    frame_series_.clear();
+    observable_series_.clear();
+    checkpoint_series_.clear();
+    event_series_.clear();
+}
+
+void RunFileWriter::discardAndRecord(std::int64_t step, double time, const std::string& kind,
+                                     const std::string& detail_json) {
+    closeSeries();
+    file_.close();
+    std::error_code ec;
+    std::filesystem::remove(workPath(), ec);
+    if (!std::filesystem::exists(path_)) return; // nothing was ever committed
+    std::filesystem::copy_file(path_, workPath());
+    file_ = h5::openFile(workPath(), true);
+    openSeries();
+    appendEvent(step, time, kind, detail_json);
+    commit(false);
+}
+
+void RunFileWriter::commit(bool keep_writing) {
+    if (H5Fflush(file_.id(), H5F_SCOPE_GLOBAL) < 0)
+        throw h5::H5Error(workPath() + ": flush failed (disk full?)");
+    closeSeries();
+    file_.close();
+    syncPath(workPath(), false);
+    std::error_code ec;
+    std::filesystem::rename(workPath(), path_, ec);
+    if (ec) throw h5::H5Error(path_ + ": cannot replace with the new checkpoint (" + ec.message() + ")");
+    syncPath(parentDirectory(path_), true);
+    if (!keep_writing) return;
+    // Keep writing on a fresh private copy: the committed file is never touched again.
+    try {
+        std::filesystem::copy_file(path_, workPath());
+    } catch (const std::exception& e) {
+        std::filesystem::remove(workPath(), ec);
+        throw h5::H5Error(workPath() + ": cannot make the working copy (" + std::string(e.what()) + ")");
+    }
+    file_ = h5::openFile(workPath(), true);
+    openSeries();
 }
 
 RunFileReader::RunFileReader(const std::string& path) : path_(path), file_(h5::openFile(path, false)) {
@@ -142,7 +410,87 @@ RunFileReader::RunFileReader(const std::string& path) : path_(path), file_(h5::o
         throw h5::H5Error(path + ": schema version " + std::to_string(v[0]) + "." + std::to_string(v[1]) +
                           " is not readable by this dem2d (schema " + std::to_string(kSchemaMajor) + "." +
                           std::to_string(kSchemaMinor) + "): major versions differ");
-    frame_steps_ = h5::readInts(f, std::string(kParticleGroup) + "/position/step");
+    frame_steps_ = h5::readInts(f, kFrameStep);
+    checkpoint_steps_ = h5::readInts(f, "/checkpoints/step");
+}
+
+Checkpoint RunFileReader::checkpoint(std::size_t k) const {
+    if (k >= checkpoint_steps_.size())
+        throw std::out_of_range(path_ + ": checkpoint " + std::to_string(k) + " does not exist (file has " +
+                                std::to_string(checkpoint_steps_.size()) + ")");
+    const hid_t f = file_.id();
+    const std::string g = kParticleGroup, cp = "/checkpoints/";
+    Checkpoint c;
+    c.step = checkpoint_steps_[k];
+    c.time = h5::readDoubleRows(f, cp + "time", k, 1).at(0);
+    c.strain = h5::readDoubleRows(f, cp + "strain", k, 1).at(0);
+    const std::vector<std::int64_t> ids = h5::readInts(f, g + "/id");
+    const std::vector<std::int64_t> species = h5::readInts(f, g + "/species");
+    const std::vector<double> diameter = h5::readDoubles(f, g + "/diameter");
+    const std::vector<double> mass = h5::readDoubles(f, g + "/mass");
+    const std::size_t n = ids.size();
+    if (species.size() != n || diameter.size() != n || mass.size() != n)
+        throw h5::H5Error(path_ + ": id, species, diameter and mass have different lengths");
+    const std::vector<double> state = h5::readDoubleRows(f, cp + "state", k, 1);
+    if (state.size() != n * kStateColumns)
+        throw h5::H5Error(path_ + ": checkpoint state has " + std::to_string(state.size()) + " values, expected " +
+                          std::to_string(n * kStateColumns));
+    Particles& p = c.particles;
+    p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double* row = &state[i * kStateColumns];
+        p.id[i] = ids[i];
+        p.type[i] = static_cast<int>(species[i]);
+        p.radius[i] = 0.5 * diameter[i];
+        p.mass[i] = mass[i];
+        p.x[i] = row[0];
+        p.y[i] = row[1];
+        p.vx[i] = row[2];
+        p.vy[i] = row[3];
+        p.omega[i] = row[4];
+        p.fx[i] = row[5];
+        p.fy[i] = row[6];
+        p.torque[i] = row[7];
+    }
+    const std::vector<double> b = h5::readDoubleRows(f, cp + "box", k, 1);
+    if (b.size() != kBoxColumns) throw h5::H5Error(path_ + ": checkpoint box must have 8 columns");
+    c.box = LeesEdwardsBox(b[0], b[1], b[4], b[5]);
+    c.box.setOrigin(b[2], b[3]);
+    c.box.setReference(h5::readIntRows(f, cp + "box_reference_step", k, 1).at(0), b[6], b[7]);
+    c.box.setStep(c.step);
+    const std::int64_t first = h5::readIntRows(f, cp + "contact_first", k, 1).at(0);
+    const std::int64_t count = h5::readIntRows(f, cp + "contact_count", k, 1).at(0);
+    if (first < 0 || count < 0) throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has a negative contact range");
+    const std::vector<std::int64_t> pair_ids = h5::readIntRows(f, cp + "contact_ids", first, count);
+    const std::vector<double> springs = h5::readDoubleRows(f, cp + "contact_springs", first, count);
+    c.contacts.resize(static_cast<std::size_t>(count));
+    for (std::size_t q = 0; q < c.contacts.size(); ++q)
+        c.contacts[q] = {pair_ids[2 * q], pair_ids[2 * q + 1], springs[2 * q], springs[2 * q + 1]};
+    const std::vector<std::string> params = h5::readStrings(f, cp + "parameters");
+    if (k >= params.size()) throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has no parameters");
+    try {
+        c.parameters = parametersFromText(params[k]);
+    } catch (const std::exception& e) {
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " parameters: " + e.what());
+    }
+    c.frames = h5::readIntRows(f, cp + "frames", k, 1).at(0);
+    c.samples = h5::readIntRows(f, cp + "samples", k, 1).at(0);
+    return c;
+}
+
+std::vector<Event> RunFileReader::events() const {
+    const hid_t f = file_.id();
+    const std::vector<std::int64_t> steps = h5::readInts(f, "/events/step");
+    const std::vector<double> times = h5::readDoubles(f, "/events/time");
+    const std::vector<std::string> wall = h5::readStrings(f, "/events/wall_clock");
+    const std::vector<std::string> kind = h5::readStrings(f, "/events/kind");
+    const std::vector<std::string> detail = h5::readStrings(f, "/events/detail");
+    const std::size_t n = steps.size();
+    if (times.size() != n || wall.size() != n || kind.size() != n || detail.size() != n)
+        throw h5::H5Error(path_ + ": the event table's columns have different lengths");
+    std::vector<Event> out(n);
+    for (std::size_t k = 0; k < n; ++k) out[k] = {steps[k], times[k], wall[k], kind[k], detail[k]};
+    return out;
 }
 
 Frame RunFileReader::frame(std::size_t k) const {
@@ -153,7 +501,7 @@ Frame RunFileReader::frame(std::size_t k) const {
     const std::string g = kParticleGroup;
     Frame fr;
     fr.step = frame_steps_[k];
-    fr.time = h5::readDoubles(f, g + "/position/time").at(k);
+    fr.time = h5::readDoubleRows(f, kFrameTime, k, 1).at(0);
     const std::vector<std::int64_t> ids = h5::readInts(f, g + "/id");
     const std::vector<std::int64_t> species = h5::readInts(f, g + "/species");
     const std::vector<double> diameter = h5::readDoubles(f, g + "/diameter");

@@ -34,11 +34,18 @@ struct RunParameters {
     double window_start = 8.0;
     double window_end = 10.0;
     int profile_bins = 0; ///< 0: bins about 2 d0 wide
+    // checkpoints: whichever cadence comes first; every run also ends with one
+    std::int64_t checkpoint_interval = 0; ///< steps; 0: off
+    double checkpoint_strain = 0.0;       ///< strain; 0: off
+    double checkpoint_wall = 600.0;       ///< wall-clock seconds; 0: off
     int threads = 1;
     std::string out = "run.h5";
 
-    /// Shear steps the run must reach.
+    /// Shear steps a fresh run must reach.
     std::int64_t targetSteps() const;
+    /// The step at which a run whose box is at `step` with accumulated `strain` reaches its target
+    /// (`steps` if set, else the strain target at the current rate).
+    std::int64_t targetStepFrom(std::int64_t step, double strain) const;
     /// Throws std::invalid_argument naming the offending key.
     void validate() const;
 };
@@ -51,6 +58,19 @@ struct NamedParameter {
 
 /// The physics and protocol keys in file order (threads and out are not physics and are omitted,
 /// so two runs that differ only in them have equal lists).
+/// How a key may change when a run is restarted.
+enum class ChangeRule {
+    Free,     ///< targets, cadences, skin, output settings: no effect on the trajectory
+    Recorded, ///< physics that may change at a restart, recorded as a parameter-changed event
+    Fixed,    ///< defines the system (N, phi, dt, ...): never changes within a run
+};
+ChangeRule changeRule(const std::string& key);
 std::vector<NamedParameter> physicsParameters(const RunParameters& p);
+/// Set one physics key (the inverse of physicsParameters); throws on an unknown key or wrong type.
+void setParameter(RunParameters& p, const NamedParameter& value);
+std::string formatValue(const ParameterValue& v);
+/// Physics keys as `key = value` lines (doubles with 17 digits, so text round-trips exactly).
+std::string parametersToText(const RunParameters& p);
+RunParameters parametersFromText(const std::string& text);
 
 } // namespace dem

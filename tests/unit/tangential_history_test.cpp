@@ -4,6 +4,7 @@
 // constant: |v_t| = r_i w_i + r_j w_j.
 #include "dem_test_support.hpp"
 
+#include "libdem/observe/observables.hpp"
 #include "libdem/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -61,7 +62,7 @@ dem::ContactParameters frictional(double kt = 1.0, double mu = 0.5, double gamma
 }
 
 // Guards linear loading |F_t| = kt |v_t| t, the Coulomb cap mu |F_n|, and F_t opposing the sliding.
-TEST(TangentialHistory, LoadsLinearlyThenCapsAtCoulombLimit) {
+TEST(UnitTangentialHistory, LoadsLinearlyThenCapsAtCoulombLimit) {
     const double kt = 1.0, mu = 0.5;
     dem::Simulation sim = makeSlidingPair(frictional(kt, mu));
     sim.setup(false);
@@ -84,7 +85,7 @@ TEST(TangentialHistory, LoadsLinearlyThenCapsAtCoulombLimit) {
 }
 
 // Guards the truncation of the spring at the cap: reversing the sliding unloads it at once.
-TEST(TangentialHistory, ReversalUnloadsTruncatedSpringImmediately) {
+TEST(UnitTangentialHistory, ReversalUnloadsTruncatedSpringImmediately) {
     const double kt = 1.0, mu = 0.5;
     dem::Simulation sim = makeSlidingPair(frictional(kt, mu));
     sim.setup(false);
@@ -109,7 +110,7 @@ TEST(TangentialHistory, ReversalUnloadsTruncatedSpringImmediately) {
 }
 
 // Guards the reset of the spring to exactly zero when the pair separates (and only then).
-TEST(TangentialHistory, SpringResetsWhenPairSeparates) {
+TEST(UnitTangentialHistory, SpringResetsWhenPairSeparates) {
     const double kt = 1.0, mu = 0.5;
     dem::Simulation sim = makeSlidingPair(frictional(kt, mu));
     sim.setup(false);
@@ -140,7 +141,7 @@ TEST(TangentialHistory, SpringResetsWhenPairSeparates) {
 }
 
 // Guards run set-up semantics: set-up evaluates the springs without advancing them.
-TEST(TangentialHistory, SetupDoesNotAdvanceSprings) {
+TEST(UnitTangentialHistory, SetupDoesNotAdvanceSprings) {
     dem::Simulation sim = makeSlidingPair(frictional());
     sim.setup(false);
     EXPECT_EQ(sim.particles().torque[0], 0.0);
@@ -158,11 +159,11 @@ TEST(TangentialHistory, SetupDoesNotAdvanceSprings) {
 }
 
 // Guards the torque: -r_i (n x F_t)_z on i, same sign on j with ratio r_i / r_j, opposing the spin.
-TEST(TangentialHistory, TorquesOnBothDisksFollowFromTheTangentialForce) {
+TEST(UnitTangentialHistory, TorquesOnBothDisksFollowFromTheTangentialForce) {
     dem::Simulation sim = makeSlidingPair(frictional());
     sim.setup(false);
     for (int k = 1; k <= 100; ++k) { // loading and capped regimes
-        sim.step(false);
+        sim.step(k % 25 == 0);
         const dem::Particles& p = sim.particles();
         const ContactForces f = contactForces(sim);
         // F_t = ft t with t = z x n, so (n x F_t)_z = ft.
@@ -174,11 +175,22 @@ TEST(TangentialHistory, TorquesOnBothDisksFollowFromTheTangentialForce) {
         // Newton's third law for the tangential force as well.
         EXPECT_EQ(p.fx[1], -p.fx[0]);
         EXPECT_EQ(p.fy[1], -p.fy[0]);
+        if (k % 25 == 0) { // sampled: tangential stress -(1/A) r_x F_t,y, C_tau = +1 for one pair
+            const dem::Observables& o = sim.observables();
+            const double rx = p.x[0] - p.x[1];
+            const double ft_y = f.ft * f.nx; // t = (-n_y, n_x)
+            const int tan = static_cast<int>(dem::VirialPart::Tangential);
+            EXPECT_TRUE(demtest::closeRel(o.part[tan].xy, -(1.0 / 400.0) * rx * ft_y, 1e-10)) << o.part[tan].xy;
+            EXPECT_EQ(o.torque_sign_correlation, 1.0);
+            EXPECT_TRUE(demtest::closeRel(o.torque_rms,
+                                          std::sqrt(0.5 * (p.torque[0] * p.torque[0] + p.torque[1] * p.torque[1])),
+                                          1e-14));
+        }
     }
 }
 
 // Guards frictionless disks (mu = 0): spinning, sliding contacts carry no torque at all.
-TEST(TangentialHistory, FrictionlessContactsExertNoTorque) {
+TEST(UnitTangentialHistory, FrictionlessContactsExertNoTorque) {
     dem::Simulation sim = makeSlidingPair(demtest::contactParameters(1.0, 1.0, 0.0, 0.0, 0.0));
     sim.setup(false);
     for (int k = 0; k < 50; ++k) {
@@ -191,7 +203,7 @@ TEST(TangentialHistory, FrictionlessContactsExertNoTorque) {
 }
 
 // Guards the cap mu |kn (d - r) + F_d|: normal damping enters the Coulomb limit.
-TEST(TangentialHistory, CapIncludesNormalDamping) {
+TEST(UnitTangentialHistory, CapIncludesNormalDamping) {
     // Stiff spring (capped on the first step); gamma_n chosen so m_red gamma_n = 0.05 for m = 1e20.
     const double mu = 0.5;
     const double gamma_n = 0.05 / (0.5 * kHeavy);

@@ -74,7 +74,7 @@ double conservativeForceAt(double r, double a) {
 }
 
 // Guards eq. (fc) in every branch: force on i is F_c n_ij, on j its exact negation, no torque.
-TEST(TwoDiskForce, ConservativeForceMatchesEveryBranch) {
+TEST(UnitTwoDiskForce, ConservativeForceMatchesEveryBranch) {
     for (const double a : {1e-3, 0.05}) {
         const double r_m = (1.0 + a) * kDij;
         const double l_c = (1.0 + 2.0 * a) * kDij;
@@ -111,7 +111,7 @@ TEST(TwoDiskForce, ConservativeForceMatchesEveryBranch) {
 }
 
 // Guards the sign convention: overlap pushes i away from j, the shell pulls it back.
-TEST(TwoDiskForce, RepulsionPushesApartAttractionPullsTogether) {
+TEST(UnitTwoDiskForce, RepulsionPushesApartAttractionPullsTogether) {
     const double a = 0.05;
     EXPECT_GT(conservativeForceAt(0.9 * kDij, a), 0.0);
     EXPECT_LT(conservativeForceAt((1.0 + 0.5 * a) * kDij, a), 0.0);
@@ -119,7 +119,7 @@ TEST(TwoDiskForce, RepulsionPushesApartAttractionPullsTogether) {
 }
 
 // Guards continuity of F_c at d_ij, r_m (value -a kn d_ij) and l_c, approached from both sides.
-TEST(TwoDiskForce, ConservativeForceIsContinuousAtBranchPoints) {
+TEST(UnitTwoDiskForce, ConservativeForceIsContinuousAtBranchPoints) {
     const double a = 0.05;
     const double eps = 1e-9;
     const double tol = 1e-12; // position round-off is ~1e-15
@@ -145,7 +145,7 @@ TEST(TwoDiskForce, ConservativeForceIsContinuousAtBranchPoints) {
 }
 
 // Guards eq. (fd): F_d = -m_red gamma_n v_n on a contact, no damping in the attractive shell.
-TEST(TwoDiskForce, NormalDampingActsOnContactsOnly) {
+TEST(UnitTwoDiskForce, NormalDampingActsOnContactsOnly) {
     const double a = 0.05;
     const double gamma_n = 0.7;
     const dem::ContactParameters c = demtest::contactParameters(1.0, 1.0, 0.5, gamma_n, a);
@@ -184,7 +184,7 @@ TEST(TwoDiskForce, NormalDampingActsOnContactsOnly) {
 }
 
 // Guards that the attractive shell carries no friction: sliding and spinning disks get no torque.
-TEST(TwoDiskForce, AttractiveShellExertsNoTorque) {
+TEST(UnitTwoDiskForce, AttractiveShellExertsNoTorque) {
     const double a = 0.05;
     PairVelocities v;
     v.vxi = 0.4 * kNy; // tangential sliding
@@ -202,7 +202,7 @@ TEST(TwoDiskForce, AttractiveShellExertsNoTorque) {
 }
 
 // Guards p_i^(c) = r F_c / (pi d_i^2): conservative only, positive in compression, negative in the shell.
-TEST(TwoDiskForce, ParticlePressureFromConservativeForce) {
+TEST(UnitTwoDiskForce, ParticlePressureFromConservativeForce) {
     const double a = 0.05;
     PairVelocities v; // approaching pair, so damping is non-zero but must not enter p_i
     v.vxi = -0.3 * kNx;
@@ -228,7 +228,7 @@ TEST(TwoDiskForce, ParticlePressureFromConservativeForce) {
 }
 
 // Guards the stress of one pair: sigma_xy = -(1/A) r_x F_y per part, parts + kinetic = total.
-TEST(TwoDiskForce, StressDecompositionOfOnePair) {
+TEST(UnitTwoDiskForce, StressDecompositionOfOnePair) {
     const double a = 0.05;
     const double gamma_n = 0.6;
     const double area = kBox * kBox;

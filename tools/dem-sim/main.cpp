@@ -5,7 +5,10 @@
 
 #include <boost/program_options.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <omp.h>
@@ -41,10 +44,16 @@ po::options_description sceneOptions(dem::RunParameters& p) {
         ("window-start", po::value(&p.window_start)->default_value(p.window_start), "sampling window start [strain]")
         ("window-end", po::value(&p.window_end)->default_value(p.window_end), "sampling window end [strain]")
         ("profile-bins", po::value(&p.profile_bins)->default_value(p.profile_bins), "bins of V_x(y) for the kinetic stress; 0: about 2 d0 wide [-]")
+        ("checkpoint-interval", po::value(&p.checkpoint_interval)->default_value(p.checkpoint_interval), "steps between checkpoints; 0: off [-]")
+        ("checkpoint-strain", po::value(&p.checkpoint_strain)->default_value(p.checkpoint_strain), "strain between checkpoints; 0: off [-]")
+        ("checkpoint-wall", po::value(&p.checkpoint_wall)->default_value(p.checkpoint_wall), "wall-clock seconds between checkpoints; 0: off [s]")
         ("threads", po::value(&p.threads)->default_value(p.threads), "OpenMP threads [-]")
         ("out", po::value(&p.out)->default_value(p.out), "output run file (HDF5)");
     return o;
 }
+
+std::atomic<int> g_stop_signal{0};
+extern "C" void onStopSignal(int sig) { g_stop_signal.store(sig); }
 
 std::string readScene(const std::string& path) {
     std::ifstream in(path);
@@ -59,12 +68,18 @@ std::string readScene(const std::string& path) {
 int main(int argc, char** argv) {
     dem::RunParameters params;
     std::string scene_path;
-    bool overwrite = false, quiet = false;
+    bool overwrite = false, quiet = false, record_change = false;
+    std::string restart_file, verify_file;
+    long long from_checkpoint = -1;
     po::options_description cli("dem-sim [SCENE] [--key value ...]\n\nCommand-line options");
     cli.add_options()
         ("help,h", "print this help")
         ("scene", po::value(&scene_path), "scene file (config-file syntax: key = value); also the first positional argument")
         ("overwrite", po::bool_switch(&overwrite), "replace an existing output file")
+        ("restart", po::value(&restart_file), "continue the run in FILE from its last checkpoint, appending to it; --steps/--strain set a new total target")
+        ("from-checkpoint", po::value(&from_checkpoint), "with --restart: start from checkpoint K instead (needs --out NEW.h5 unless K is the last)")
+        ("change", po::bool_switch(&record_change), "with --restart: allow physics keys (shear-rate, attraction, kn, kt, mu, gamma-n) to change, recorded as events")
+        ("verify", po::value(&verify_file), "replay FILE from each checkpoint to the next and report whether the stored state is reproduced bit for bit")
         ("quiet,q", po::bool_switch(&quiet), "no progress output");
     po::options_description scene = sceneOptions(params);
     po::options_description all;
@@ -73,8 +88,8 @@ int main(int argc, char** argv) {
     positional.add("scene", 1);
 
     std::string scene_text;
+    po::variables_map vm;
     try {
-        po::variables_map vm;
         po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
         if (vm.count("help")) {
             std::cout << cli << "\n" << scene << "\n";
@@ -91,13 +106,35 @@ int main(int argc, char** argv) {
             }
         }
         po::notify(vm);
-        params.validate();
+        if (restart_file.empty() && verify_file.empty()) params.validate();
+        if (!restart_file.empty() && !scene_path.empty())
+            throw std::runtime_error("--restart takes its parameters from the run file; give changes as --key value");
     } catch (const std::exception& e) {
         std::cerr << "dem-sim: error: " << e.what() << "\n";
         return 2;
     }
 
+    if (!verify_file.empty()) {
+        try {
+            const auto segments = dem::verifyRun(verify_file);
+            int bad = 0;
+            for (const auto& s : segments) {
+                std::printf("checkpoint %zu (step %lld) -> %zu (step %lld): %s%s\n", s.from,
+                            static_cast<long long>(s.from_step), s.to, static_cast<long long>(s.to_step),
+                            s.identical ? "reproduced bit for bit" : "DIFFERS: ", s.difference.c_str());
+                bad += s.identical ? 0 : 1;
+            }
+            std::printf("%zu segments verified, %d differ\n", segments.size(), bad);
+            return bad ? 4 : 0;
+        } catch (const std::exception& e) {
+            std::cerr << "dem-sim: error: " << e.what() << "\n";
+            return 1;
+        }
+    }
+
     omp_set_num_threads(params.threads);
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
     Progress progress(quiet);
     dem::RunHooks hooks;
     hooks.progress = [&](const std::string& phase, std::int64_t done, std::int64_t total) {
@@ -107,21 +144,42 @@ int main(int argc, char** argv) {
         progress.finish();
         std::cerr << "dem-sim: warning: " << m << "\n";
     };
-    dem::RunFileMetadata meta{DEM_VERSION, DEM_BUILD_TYPE, scene_text};
+    hooks.stop_signal = &g_stop_signal;
+    const char* user = std::getenv("USER");
+    dem::RunFileMetadata meta{DEM_VERSION, DEM_BUILD_TYPE, scene_text, user ? user : ""};
     try {
-        const dem::RunReport r = dem::runProtocol(params, meta, overwrite, hooks);
+        dem::RunReport r;
+        std::string out = params.out;
+        if (!restart_file.empty()) {
+            dem::RestartRequest req;
+            req.file = restart_file;
+            if (from_checkpoint >= 0) req.checkpoint = static_cast<std::size_t>(from_checkpoint);
+            req.record_changes = record_change;
+            req.threads = params.threads;
+            if (!vm["out"].defaulted()) req.out = params.out;
+            const auto all_keys = dem::physicsParameters(params);
+            for (const auto& key : all_keys)
+                if (vm.count(key.name) && !vm[key.name].defaulted()) req.set[key.name] = key.value;
+            out = req.out.empty() ? restart_file : req.out;
+            r = dem::restartRun(req, meta, hooks);
+        } else {
+            r = dem::runProtocol(params, meta, overwrite, hooks);
+        }
         progress.finish();
-        std::printf("dem-sim %s  out=%s\n", DEM_VERSION, params.out.c_str());
-        if (r.already_complete) {
-            std::printf("already complete: %s holds this run at step %lld; nothing to do\n", params.out.c_str(),
+        std::printf("dem-sim %s  out=%s\n", DEM_VERSION, out.c_str());
+        if (r.stop == dem::StopReason::AlreadyComplete) {
+            std::printf("already complete: %s holds this run at step %lld; nothing to do\n", out.c_str(),
                         static_cast<long long>(r.steps_done));
         } else {
+            if (r.stop == dem::StopReason::Signal)
+                std::printf("stopped by signal %d at step %lld; checkpoint written, continue with --restart %s\n",
+                            r.signal, static_cast<long long>(r.steps_done), out.c_str());
             std::printf("kernel: %s, threads: %d\n", r.kernel.c_str(), params.threads);
-            if (params.from_lammps.empty())
+            if (params.from_lammps.empty() && restart_file.empty())
                 std::printf("prepared: %lld relaxation steps, KE/N = %.3g\n",
                             static_cast<long long>(r.relaxation_steps), r.relaxed_kinetic_energy);
             const double steps = static_cast<double>(r.steps_run);
-            const double n = static_cast<double>(params.from_lammps.empty() ? params.n : 0);
+            const double n = static_cast<double>(params.from_lammps.empty() && restart_file.empty() ? params.n : 0);
             std::printf("shear: %lld steps, strain %.6g, %lld list builds, %.2f s (%.3g steps/s", 
                         static_cast<long long>(r.steps_done), r.last.strain,
                         static_cast<long long>(r.neighbor_builds), r.shear_wall_seconds,
@@ -133,6 +191,7 @@ int main(int argc, char** argv) {
         std::printf("window %.3g <= strain <= %.3g averages:\n", params.window_start, params.window_end);
         for (const dem::WindowAverage& a : r.window)
             std::printf("  %-28s %14.6e  (%zu samples)\n", a.name.c_str(), a.mean, a.samples);
+        if (r.stop == dem::StopReason::Signal) return 128 + r.signal;
     } catch (const std::exception& e) {
         progress.finish();
         std::cerr << "dem-sim: error: " << e.what() << "\n";

@@ -1,0 +1,226 @@
+// Verlet list on a sheared (Lees-Edwards) box: exact pair set against brute force, canonical row
+// order, symmetry, the rebuild criterion, and the tangential history carried over rebuilds.
+#include "dem_test_support.hpp"
+
+#include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/neighbor/neighbor_list.hpp"
+#include "libdem/state/particles.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <random>
+#include <utility>
+#include <vector>
+
+namespace {
+
+constexpr double kAttraction = 0.05;
+constexpr double kMaxRange = (1.0 + 2.0 * kAttraction) * 1.4; // l_c of two large disks
+constexpr double kSkin = 0.3;
+
+struct BoxSpec {
+    double lx, ly, xlo, ylo;
+};
+
+/// N disks (half d = 1, half d = 1.4) uniform in the box, a fifth of them pressed against the
+/// four edges (including exactly on xlo / ylo and one ulp below the upper edges).
+dem::Particles randomParticles(int n, const BoxSpec& b, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    dem::Particles p;
+    p.resize(static_cast<std::size_t>(n));
+    const double xhi = b.xlo + b.lx, yhi = b.ylo + b.ly;
+    for (int i = 0; i < n; ++i) {
+        const double d = i < n / 2 ? 1.0 : 1.4;
+        p.id[i] = i + 1;
+        p.radius[i] = 0.5 * d;
+        p.mass[i] = d * d;
+        double x = b.xlo + u(rng) * b.lx;
+        double y = b.ylo + u(rng) * b.ly;
+        switch (i % 20) {
+        case 0: y = b.ylo + 0.3 * u(rng); break;
+        case 1: y = yhi - 0.3 * u(rng); break;
+        case 2: x = b.xlo + 0.3 * u(rng); break;
+        case 3: x = xhi - 0.3 * u(rng); break;
+        case 4: x = b.xlo; y = std::nextafter(yhi, b.ylo); break;
+        case 5: x = std::nextafter(xhi, b.xlo); y = b.ylo; break;
+        default: break;
+        }
+        if (x >= xhi) x = std::nextafter(xhi, b.xlo);
+        if (y >= yhi) y = std::nextafter(yhi, b.ylo);
+        p.x[i] = x;
+        p.y[i] = y;
+    }
+    return p;
+}
+
+/// Independent distance: minimum over the Lees-Edwards images of j (3 rows, 7 columns).
+double minimumImageDistance(const dem::LeesEdwardsBox& box, const dem::Particles& p, std::size_t i,
+                            std::size_t j) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int ky = -1; ky <= 1; ++ky)
+        for (int kx = -3; kx <= 3; ++kx) {
+            const double dx = p.x[i] - (p.x[j] + ky * box.offset() + kx * box.lx());
+            const double dy = p.y[i] - (p.y[j] + ky * box.ly());
+            best = std::min(best, std::sqrt(dx * dx + dy * dy));
+        }
+    return best;
+}
+
+std::vector<std::vector<std::uint32_t>> bruteForceRows(const dem::LeesEdwardsBox& box, const dem::Particles& p,
+                                                       double range) {
+    std::vector<std::vector<std::uint32_t>> rows(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = 0; j < p.size(); ++j)
+            if (j != i && minimumImageDistance(box, p, i, j) < range) rows[i].push_back(static_cast<std::uint32_t>(j));
+    return rows;
+}
+
+std::vector<std::uint32_t> rowOf(const dem::NeighborList& list, std::size_t i) {
+    return {list.neighbors().begin() + list.rowBegin(i), list.neighbors().begin() + list.rowEnd(i)};
+}
+
+/// Asserts the list is exactly the brute-force set, rows strictly ascending, and symmetric.
+void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& box, const dem::Particles& p) {
+    ASSERT_EQ(list.particleCount(), p.size());
+    const auto expected = bruteForceRows(box, p, list.listRange());
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const std::vector<std::uint32_t> row = rowOf(list, i);
+        ASSERT_EQ(row, expected[i]) << "row of particle " << i << " at (" << p.x[i] << ", " << p.y[i] << ")";
+        ASSERT_TRUE(std::adjacent_find(row.begin(), row.end(), std::greater_equal<>()) == row.end())
+            << "row " << i << " not strictly ascending";
+        for (std::uint32_t j : row) {
+            const std::vector<std::uint32_t> back = rowOf(list, j);
+            ASSERT_TRUE(std::binary_search(back.begin(), back.end(), static_cast<std::uint32_t>(i)))
+                << "pair (" << i << ", " << j << ") listed one way only";
+        }
+        total += row.size();
+    }
+    EXPECT_EQ(list.entryCount(), total);
+    EXPECT_GT(total, 0u);
+}
+
+// Guards the cell-list build against brute force: sheared boxes, offsets near 0 and near Lx,
+// zero and non-zero origins, rectangular boxes, and the all-pairs path of a small box.
+TEST(UnitNeighborList, MatchesBruteForceOnShearedBoxes) {
+    const std::vector<BoxSpec> boxes = {
+        {23.7, 19.3, 0.0, 0.0},    // 12 x 10 cells
+        {21.1, 24.6, -3.7, 5.2},   // non-zero origin
+        {5.62, 5.8, 101.3, -47.9}, // 3 x 3 cells: the smallest stencil
+        {5.0, 4.5, 0.0, 0.0},      // fewer than 3 cells: all pairs
+    };
+    int configurations = 0;
+    for (const BoxSpec& b : boxes) {
+        const int n = b.lx * b.ly > 100.0 ? 400 : 30;
+        const std::vector<double> offsets = {0.0, 1e-13, 0.37 * b.lx, 0.5 * b.lx, b.lx - 0.2, b.lx - 1e-12};
+        for (const double offset : offsets) {
+            for (const std::uint64_t seed : {1u, 2u, 3u}) {
+                SCOPED_TRACE(testing::Message() << "box " << b.lx << " x " << b.ly << " at (" << b.xlo << ", "
+                                                << b.ylo << "), offset " << offset << ", seed " << seed);
+                dem::LeesEdwardsBox box(b.lx, b.ly, 0.01, 1e-3);
+                box.setOrigin(b.xlo, b.ylo);
+                box.setReference(0, offset, 0.0);
+                ASSERT_EQ(box.offset(), offset);
+                const dem::Particles p = randomParticles(n, b, seed);
+                dem::NeighborList list(kMaxRange, kSkin, false);
+                list.build(p, box);
+                expectExactList(list, box, p);
+                ++configurations;
+            }
+        }
+    }
+    EXPECT_EQ(configurations, 4 * 6 * 3);
+}
+
+// Guards the rebuild criterion: a displacement beyond skin/2, or an offset change beyond the skin.
+TEST(UnitNeighborList, NeedsRebuildAfterHalfSkinDisplacementOrOffsetSlide) {
+    const BoxSpec b{23.7, 19.3, 0.0, 0.0};
+    const double rate = 0.01, dt = 1e-3;
+    dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
+    dem::Particles p = randomParticles(300, b, 5);
+    dem::NeighborList list(kMaxRange, kSkin, false);
+    EXPECT_TRUE(list.needsRebuild(p, box)) << "an unbuilt list is never valid";
+    list.build(p, box);
+    EXPECT_FALSE(list.needsRebuild(p, box));
+
+    const double x0 = p.x[17], y0 = p.y[17];
+    p.x[17] = x0 + 0.45 * kSkin * 0.6;
+    p.y[17] = y0 - 0.45 * kSkin * 0.8;
+    EXPECT_FALSE(list.needsRebuild(p, box)) << "moved by 0.45 skin";
+    p.x[17] = x0 + 0.55 * kSkin * 0.6;
+    p.y[17] = y0 - 0.55 * kSkin * 0.8;
+    EXPECT_TRUE(list.needsRebuild(p, box)) << "moved by 0.55 skin";
+    p.x[17] = x0;
+    p.y[17] = y0;
+    EXPECT_FALSE(list.needsRebuild(p, box));
+
+    // The image row slides by rate Ly dt per step: 0.9 skin of sliding is fine, 1.1 skin is not.
+    const double slide_per_step = rate * b.ly * dt;
+    box.setStep(static_cast<std::int64_t>(0.9 * kSkin / slide_per_step));
+    EXPECT_FALSE(list.needsRebuild(p, box));
+    box.setStep(static_cast<std::int64_t>(1.1 * kSkin / slide_per_step));
+    EXPECT_TRUE(list.needsRebuild(p, box));
+    list.build(p, box);
+    EXPECT_FALSE(list.needsRebuild(p, box));
+    expectExactList(list, box, p);
+}
+
+// Guards the history merge: springs of pairs present before and after a rebuild are carried over
+// to their new slots, new pairs start from zero.
+TEST(UnitNeighborList, RebuildCarriesHistoryOfSurvivingPairs) {
+    const BoxSpec b{21.1, 24.6, -3.7, 5.2};
+    dem::LeesEdwardsBox box(b.lx, b.ly, 0.02, 1e-3);
+    box.setOrigin(b.xlo, b.ylo);
+    box.setStep(4321);
+    dem::Particles p = randomParticles(400, b, 9);
+    dem::NeighborList list(kMaxRange, kSkin, true);
+    list.build(p, box);
+    ASSERT_EQ(list.history().sx.size(), list.entryCount());
+
+    // Tag every slot with a value unique to its (i, j).
+    auto tag = [](std::size_t i, std::uint32_t j) { return 1.0 + static_cast<double>(i) * 1000.0 + j; };
+    std::map<std::pair<std::size_t, std::uint32_t>, double> before;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t s = list.rowBegin(i); s < list.rowEnd(i); ++s) {
+            list.history().sx[s] = tag(i, list.neighbor(s));
+            list.history().sy[s] = -tag(i, list.neighbor(s));
+            before[{i, list.neighbor(s)}] = tag(i, list.neighbor(s));
+        }
+
+    // Move everyone by up to 0.4 (staying in the box) and shear on: some pairs leave, some join.
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> u(-0.4, 0.4);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p.x[i] = std::clamp(p.x[i] + u(rng), b.xlo, std::nextafter(b.xlo + b.lx, b.xlo));
+        p.y[i] = std::clamp(p.y[i] + u(rng), b.ylo, std::nextafter(b.ylo + b.ly, b.ylo));
+    }
+    box.setStep(9876);
+    list.build(p, box);
+    expectExactList(list, box, p);
+    ASSERT_EQ(list.history().sx.size(), list.entryCount());
+
+    int kept = 0, fresh = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::uint32_t s = list.rowBegin(i); s < list.rowEnd(i); ++s) {
+            const auto it = before.find({i, list.neighbor(s)});
+            if (it != before.end()) {
+                ASSERT_EQ(list.history().sx[s], it->second);
+                ASSERT_EQ(list.history().sy[s], -it->second);
+                ++kept;
+            } else {
+                ASSERT_EQ(list.history().sx[s], 0.0);
+                ASSERT_EQ(list.history().sy[s], 0.0);
+                ++fresh;
+            }
+        }
+    EXPECT_GT(kept, 100);
+    EXPECT_GT(fresh, 10);
+}
+
+} // namespace
