@@ -22,3 +22,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py)
            COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py ${PROJECT_BINARY_DIR}
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/schema-check)
 endif()
+add_test(NAME restart_and_crash_safety
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart/check_restart.py ${PROJECT_BINARY_DIR}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/restart-checks)

@@ -110,6 +110,8 @@ public:
         const double xhi = xlo_ + lx_, yhi = ylo_ + ly_;
         if (y >= yhi) {
             y -= ly_;
+            // With a non-zero origin the difference can round one ulp below ylo.
+            if (y < ylo_) y = ylo_;
             x -= offset_;
             vx -= rate_ * ly_;
             s = {-offset_, -ly_};
