@@ -86,9 +86,10 @@ RunFileWriter::RunFileWriter(RunFileWriter&& o) noexcept
       checkpoint_series_(std::move(o.checkpoint_series_)), event_series_(std::move(o.event_series_)) {}
 
 RunFileWriter::~RunFileWriter() {
-    if (!file_.valid()) return;
+    if (path_.empty()) return; // moved from
     closeSeries();
     file_.close();
+    // Uncommitted work is dropped; after a final commit there is no working copy left.
     std::error_code ec;
     std::filesystem::remove(workPath(), ec);
 }

@@ -136,16 +136,18 @@ def main():
           "--verify reports a one-ulp change of one stored velocity")
 
     # SIGKILL at random moments; each time restart from the last checkpoint.
-    long = base + ["--attraction", "1e-3", "--shear-rate", "1e-2", "--steps", "12000",
-                   "--checkpoint-interval", "300"]
-    r = run([sim] + long + ["--out", "uninterrupted.h5"])
+    # Start from a stored state, so that commits begin at once and every kill lands in the run.
+    long = base + ["--from-lammps", "flowing.data", "--attraction", "1e-3", "--shear-rate", "1e-2",
+                   "--steps", "12000"]
+    r = run([sim] + long + ["--checkpoint-interval", "300", "--out", "uninterrupted.h5"])
     check(r.returncode == 0, "the uninterrupted reference run")
     rng = random.Random(7)
     target = "killed.h5"
-    p = subprocess.Popen([sim] + long + ["--out", target], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    p = subprocess.Popen([sim] + long + ["--checkpoint-interval", "300", "--out", target],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     kills = 0
     while kills < args.kills:
-        time.sleep(rng.uniform(0.05, 0.6))
+        time.sleep(rng.uniform(0.1, 0.8))
         if p.poll() is not None:
             break
         p.send_signal(signal.SIGKILL)
@@ -153,7 +155,8 @@ def main():
         kills += 1
         if not os.path.exists(target):
             # Killed before the first commit (during preparation): start again from scratch.
-            p = subprocess.Popen([sim] + long + ["--out", target], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            p = subprocess.Popen([sim] + long + ["--checkpoint-interval", "300", "--out", target],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             continue
         with h5py.File(target, "r") as f:
             steps = f["checkpoints/step"][:]
@@ -170,13 +173,14 @@ def main():
                   f["observables/shear_stress/value"][:].tobytes() == g["observables/shear_stress/value"][:].tobytes(),
                   "and its observable time series is the same, sample for sample")
         kinds = [e["kind"] for e in events(target, log)]
-        check(kinds.count("restarted") >= 1 and kinds[-1] == "stopped", f"the event log records the restarts ({kinds.count('restarted')})")
+        check(kinds.count("restarted") == kills and kinds[-1] == "stopped",
+              f"the event log records every restart ({kinds.count('restarted')} of {kills})")
     check(not os.path.exists(target + ".partial"), "no working copy is left behind")
 
     # SIGTERM and SIGINT: checkpoint, clean exit with 128 + signal, restart completes.
     for sig in (signal.SIGTERM, signal.SIGINT):
         out = f"signalled-{sig.name}.h5"
-        p = subprocess.Popen([sim] + long + ["--checkpoint-interval", "0", "--out", out],
+        p = subprocess.Popen([sim] + long + ["--out", out],
                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
         for _ in range(200):
             time.sleep(0.05)
@@ -227,18 +231,27 @@ def main():
 
     # Faults: a full disk and an unwritable working copy leave the committed file intact.
     shutil.copy("every-step.h5", "full-disk.h5")
-    before = digest("full-disk.h5")
     size = os.path.getsize("full-disk.h5")
 
     def limit_file_size():
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (size + 20000, size + 20000))
 
-    r = run([sim, "--restart", "full-disk.h5", "--steps", "400", "-q"], preexec_fn=limit_file_size)
+    r = run([sim, "--restart", "full-disk.h5", "--steps", "400", "--checkpoint-interval", "0", "-q"],
+            preexec_fn=limit_file_size)
     check(r.returncode != 0 and "full-disk.h5" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
           f"a full disk is reported in one line: {r.stderr.strip()[:160]}")
-    check(digest("full-disk.h5") == before and not os.path.exists("full-disk.h5.partial"),
-          "after the full disk the committed file is unchanged and no working copy remains")
+    with h5py.File("every-step.h5", "r") as f, h5py.File("full-disk.h5", "r") as g:
+        k = f["checkpoints/state"].shape[0]
+        intact = (f["checkpoints/state"][:].tobytes() == g["checkpoints/state"][:k].tobytes() and
+                  f["particles/all/position/value"][:].tobytes() == g["particles/all/position/value"][:].tobytes())
+    check(intact and not os.path.exists("full-disk.h5.partial"),
+          "after the full disk every checkpoint and frame is intact and no working copy remains")
+    ev = events("full-disk.h5", log)
+    check(ev and ev[-1]["kind"] == "stopped" and ev[-1]["detail"]["reason"] == "error",
+          "the event log records the failed attempt ('stopped', reason 'error')")
+    r = run([sim, "--restart", "full-disk.h5", "--steps", "200", "--from-checkpoint", "149", "--out", "after-full-disk.h5", "-q"])
+    check(r.returncode == 0, "the last checkpoint before the full disk still restores")
     os.mkdir("blocked.h5.partial")
     shutil.copy("every-step.h5", "blocked.h5")
     os.makedirs("blocked.h5.partial/x")
