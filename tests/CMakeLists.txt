@@ -25,3 +25,9 @@ endif()
 add_test(NAME restart_and_crash_safety
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart/check_restart.py ${PROJECT_BINARY_DIR}
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/restart-checks)
+add_test(NAME reader_mutation_fuzz
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/mutate_reader.py ${PROJECT_BINARY_DIR}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/reader-fuzz)
+add_test(NAME interop_h5py_mdanalysis
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop/check_mdanalysis.py ${PROJECT_BINARY_DIR}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/interop)

@@ -223,7 +223,14 @@ std::vector<std::string> attributeNames(hid_t obj) {
 static void writeFixed(hid_t loc, const std::string& name, hid_t type, const void* data,
                        const std::vector<hsize_t>& dims) {
     Handle s(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
-    Handle d(check(H5Dcreate2(loc, name.c_str(), type, s.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+    // One checksummed chunk: static particle data is as corruption-proof as the time series.
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    const bool empty = std::accumulate(dims.begin(), dims.end(), hsize_t{1}, std::multiplies<>()) == 0;
+    if (!empty) {
+        H5Pset_chunk(dcpl.id(), static_cast<int>(dims.size()), dims.data());
+        H5Pset_fletcher32(dcpl.id());
+    }
+    Handle d(check(H5Dcreate2(loc, name.c_str(), type, s.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
                    loc, "cannot create dataset '" + name + "'"));
     if (std::accumulate(dims.begin(), dims.end(), hsize_t{1}, std::multiplies<>()) > 0)
         checkStatus(H5Dwrite(d.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), loc,

@@ -58,15 +58,20 @@ PreparedState prepare(const PreparationSettings& s, const ContactParameters& con
     sim.setup(false);
     double ke = sim.kineticEnergyPerParticle();
     std::int64_t step = 0;
-    // The first step moves particles from rest, so the criterion is checked only after it.
-    do {
+    // Placement starts at rest, where the kinetic energy is small but the forces are not balanced:
+    // the system is relaxed once the kinetic energy is below the threshold *and falling* (or
+    // exactly zero: no force acts at all).
+    bool relaxed = false;
+    while (!relaxed && step < s.max_steps) {
+        const double previous = ke;
         sim.step(false);
         ++step;
         ke = sim.kineticEnergyPerParticle();
         if (!std::isfinite(ke)) throw std::runtime_error("preparation: kinetic energy became non-finite at relaxation step " + std::to_string(step));
+        relaxed = ke < s.ke_threshold && (ke < previous || ke == 0.0);
         if (progress && step % 1000 == 0) progress(step, ke);
-    } while (ke >= s.ke_threshold && step < s.max_steps);
-    if (ke >= s.ke_threshold) {
+    }
+    if (!relaxed) {
         std::ostringstream m;
         m << "preparation: kinetic energy per particle " << ke << " still above " << s.ke_threshold
           << " after relax-max-steps = " << s.max_steps;

@@ -41,7 +41,8 @@ double boxLengthFor(int n, double phi, double diameter_ratio);
 Particles placeRandomly(int n, double box_length, double diameter_ratio, std::uint64_t seed);
 
 /// Placement followed by relaxation; `progress(step, ke_per_particle)` is called now and then.
-/// Throws std::runtime_error when max_steps pass without reaching the threshold. Velocities and
+/// Relaxed means sum m v^2 / 2N below the threshold while falling (placement starts at rest, where
+/// it is small before anything has moved), or exactly zero. Throws std::runtime_error when max_steps pass without reaching the threshold. Velocities and
 /// spins are zeroed at the end, so shear starts from rest.
 PreparedState prepare(const PreparationSettings& s, const ContactParameters& contact,
                       const std::function<void(std::int64_t, double)>& progress = {});

@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Mutation test of the run-file reader: corrupted, truncated and foreign files must give a clear
+one-line error and a non-zero exit from every tool that reads them, never a crash, a hang or a
+silently wrong answer.
+
+Each mutant is a small valid run file with random bytes flipped, a block zeroed, or its tail cut.
+Every tool that reads run files (dem-export, dem-log, dem-sim --verify, dem-sim --restart) is run
+on it; the check fails on any signal (segfault, abort), time-out, or multi-line/unnamed error.
+
+Usage: mutate_reader.py BUILD_DIR [--workdir DIR] [--mutants N] [--seed S]
+"""
+import argparse
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build")
+    ap.add_argument("--workdir")
+    ap.add_argument("--mutants", type=int, default=150)
+    ap.add_argument("--seed", type=int, default=2026)
+    args = ap.parse_args()
+    tools = os.path.join(os.path.abspath(args.build), "tools")
+    work = args.workdir or tempfile.mkdtemp(prefix="dem-fuzz-")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    os.chdir(work)
+    sim = os.path.join(tools, "dem-sim")
+    r = subprocess.run([sim, "--N", "24", "--phi", "0.8", "--relax-ke", "1e-4", "--attraction", "1e-3",
+                        "--shear-rate", "1e-2", "--steps", "60", "--sample-interval", "20", "--frame-interval", "30",
+                        "--checkpoint-interval", "30", "--out", "valid.h5", "-q"], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("could not write the valid file: " + r.stderr)
+    valid = open("valid.h5", "rb").read()
+
+    # Foreign and structurally wrong files first.
+    with h5py.File("foreign.h5", "w") as f:
+        f["data"] = [1, 2, 3]
+    shutil.copy("valid.h5", "no-state.h5")
+    with h5py.File("no-state.h5", "r+") as f:
+        del f["checkpoints/state"]
+        del f["particles/all/position/value"]
+    shutil.copy("valid.h5", "major2.h5")
+    with h5py.File("major2.h5", "r+") as f:
+        f["h5md/modules/dem2d"].attrs["version"] = [2, 0]
+    with open("text.h5", "w") as f:
+        f.write("not hdf5 at all\n")
+    open("empty.h5", "wb").close()
+
+    rng = random.Random(args.seed)
+    mutants = ["foreign.h5", "no-state.h5", "major2.h5", "text.h5", "empty.h5"]
+    for k in range(args.mutants):
+        data = bytearray(valid)
+        kind = k % 3
+        if kind == 0:
+            for _ in range(rng.randint(1, 16)):
+                data[rng.randrange(len(data))] ^= 1 << rng.randrange(8)
+        elif kind == 1:
+            start = rng.randrange(len(data))
+            length = rng.randint(8, 4096)
+            data[start:start + length] = bytes(min(length, len(data) - start))
+        else:
+            data = data[:rng.randrange(len(data))]
+        name = f"mutant-{k:04d}.h5"
+        with open(name, "wb") as f:
+            f.write(data)
+        mutants.append(name)
+
+    commands = {
+        "dem-export": lambda f: [os.path.join(tools, "dem-export"), f, "--frame", "last"],
+        "dem-log": lambda f: [os.path.join(tools, "dem-log"), f],
+        "dem-sim --verify": lambda f: [sim, "--verify", f],
+        "dem-sim --restart": lambda f: [sim, "--restart", f, "--steps", "90", "-q"],
+    }
+    # What an undamaged read must produce: a success on a mutant is only honest if it says exactly
+    # what the valid file says (the damage was in a part that reader does not use).
+    shutil.copy("valid.h5", "restart-valid.h5")
+    reference = {label: subprocess.run(cmd("valid.h5" if label != "dem-sim --restart" else "restart-valid.h5"),
+                                       capture_output=True, text=True).stdout
+                 for label, cmd in commands.items()}
+    with h5py.File("restart-valid.h5", "r") as f:
+        restarted_state = f["checkpoints/state"][-1].tobytes()
+
+    crashes, bad_errors, silent, rejected, accepted = [], [], [], 0, 0
+    for name in mutants:
+        for label, cmd in commands.items():
+            target = name
+            if label == "dem-sim --restart":
+                target = "restart-" + name
+                shutil.copy(name, target)
+            try:
+                r = subprocess.run(cmd(target), capture_output=True, text=True, errors="replace", timeout=60)
+            except subprocess.TimeoutExpired:
+                crashes.append(f"{label} {name}: hung")
+                continue
+            if r.returncode < 0 or r.returncode >= 128:
+                crashes.append(f"{label} {name}: killed by signal {-r.returncode if r.returncode < 0 else r.returncode - 128}")
+            elif label == "dem-sim --verify" and r.returncode == 4 and "DIFFERS" in r.stdout:
+                rejected += 1  # the replay caught the damage
+            elif r.returncode != 0:
+                rejected += 1
+                lines = [l for l in r.stderr.splitlines() if l.strip()]
+                if len(lines) != 1 or "error:" not in lines[0] or target not in lines[0]:
+                    bad_errors.append(f"{label} {name}: {r.stderr.strip()[:300]!r}")
+            else:
+                accepted += 1
+                if label == "dem-sim --restart":
+                    try:
+                        with h5py.File(target, "r") as f:
+                            same = f["checkpoints/state"][-1].tobytes() == restarted_state
+                    except Exception:
+                        same = False
+                    if not same:
+                        silent.append(f"{label} {name}: restarted from damaged data without an error")
+                elif r.stdout != reference[label] and label != "dem-log":
+                    silent.append(f"{label} {name}: printed something other than the valid file's output")
+    for line in crashes + bad_errors + silent:
+        print("FAIL", line)
+    for name in ("foreign.h5", "no-state.h5", "major2.h5", "text.h5", "empty.h5"):
+        r = subprocess.run(commands["dem-export"](name), capture_output=True, text=True)
+        if r.returncode == 0:
+            print("FAIL", f"{name} was accepted by dem-export")
+            crashes.append(name)
+    print(f"{len(mutants)} files x {len(commands)} readers: {rejected} clean rejections, {accepted} reads of "
+          f"undamaged parts, {len(crashes)} crashes, {len(bad_errors)} unclear errors, {len(silent)} silent corruptions")
+    return 1 if crashes or bad_errors or silent else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,75 @@
+// The frozen sample of schema 1.0 (tests/data/run-schema-1.0.h5, made once by
+// tests/data/make-frozen-sample.sh) must be readable by every later dem2d: frames, observables,
+// checkpoints, events and parameters, and its checkpoints must still restart.
+#include "libdem/io/run_file.hpp"
+#include "libdem/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace {
+
+const std::string kSample = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.0.h5";
+
+// Guards: the header of a 1.0 file is accepted and reports its version.
+TEST(UnitFrozenSample, ReadsSchemaVersionAndLayout) {
+    dem::RunFileReader file(kSample);
+    EXPECT_EQ(file.version().major, 1);
+    EXPECT_EQ(file.version().minor, 0);
+    EXPECT_EQ(file.frameSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
+    EXPECT_EQ(file.checkpointSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
+    EXPECT_EQ(file.observableSteps("shear_stress"), (std::vector<std::int64_t>{0, 25, 50, 75, 100, 125, 150}));
+    const auto params = file.parameters();
+    EXPECT_EQ(std::get<std::int64_t>(params.at("N")), 32);
+    EXPECT_DOUBLE_EQ(std::get<double>(params.at("attraction")), 1e-3);
+}
+
+// Guards: stored numbers read back exactly (values recorded when the sample was made).
+TEST(UnitFrozenSample, ReadsStoredValuesExactly) {
+    dem::RunFileReader file(kSample);
+    const dem::Frame last = file.frame(3);
+    ASSERT_EQ(last.particles.size(), 32u);
+    EXPECT_EQ(last.particles.id.front(), 1);
+    EXPECT_EQ(last.particles.x.front(), 0.8094074679970337);
+    EXPECT_EQ(last.particles.vy.front(), 0.00017623419306287528);
+    EXPECT_EQ(file.observable("shear_stress").back(), 0.0012141687701503095);
+    EXPECT_NEAR(last.offset, 0.01 * last.ly * 150 * 2.5e-3, 1e-15);
+}
+
+// Guards: the event log of a run with one restart reads in order.
+TEST(UnitFrozenSample, ReadsEventLog) {
+    dem::RunFileReader file(kSample);
+    std::vector<std::string> kinds;
+    for (const dem::Event& e : file.events()) kinds.push_back(e.kind);
+    const std::vector<std::string> expected = {"created",    "prepared",   "snapshot",          "shear-started",
+                                               "checkpoint", "snapshot",   "checkpoint",        "snapshot",
+                                               "checkpoint", "stopped",    "restarted",         "parameter-changed",
+                                               "snapshot",   "checkpoint", "stopped"};
+    EXPECT_EQ(kinds, expected);
+}
+
+// Guards: a checkpoint of the sample restores and continues to the next one (to round-off, so
+// that later, differently ordered arithmetic still passes; bitwise replay is --verify's job).
+TEST(UnitFrozenSample, CheckpointRestoresAndContinues) {
+    dem::RunFileReader file(kSample);
+    const dem::Checkpoint from = file.checkpoint(2), to = file.checkpoint(3);
+    EXPECT_EQ(from.contacts.size(), 47u);
+    dem::SimulationSettings settings;
+    settings.skin = to.parameters.skin;
+    dem::LeesEdwardsBox box = to.box;
+    box.setStep(from.step);
+    dem::Simulation sim(from.particles, box, to.parameters.contact, settings);
+    sim.importHistory(from.contacts);
+    while (sim.stepCount() < to.step) sim.step(false);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < to.particles.size(); ++i) {
+        worst = std::max(worst, std::abs(sim.particles().x[i] - to.particles.x[i]));
+        worst = std::max(worst, std::abs(sim.particles().vx[i] - to.particles.vx[i]));
+    }
+    EXPECT_LT(worst, 1e-12);
+}
+
+} // namespace

@@ -1,0 +1,78 @@
+// The preparation protocol: random placement, damped relaxation of the purely repulsive system
+// to KE/N < threshold, from rest, in mechanical equilibrium.
+#include "libdem/prepare/preparation.hpp"
+#include "libdem/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace {
+
+// Guards: the box side gives the requested packing fraction for the 50:50 mixture.
+TEST(UnitPreparation, BoxLengthGivesPackingFraction) {
+    const double l = dem::boxLengthFor(1000, 0.8, 1.4);
+    const double area = 500 * std::numbers::pi / 4 * (1.0 + 1.96);
+    EXPECT_NEAR(area / (l * l), 0.8, 1e-14);
+    const dem::Particles p = dem::placeRandomly(1000, l, 1.4, 3);
+    double covered = 0.0;
+    for (double r : p.radius) covered += std::numbers::pi * r * r;
+    EXPECT_NEAR(covered / (l * l), 0.8, 1e-12);
+    EXPECT_EQ(p.type.front(), 1);
+    EXPECT_EQ(p.type.back(), 2);
+    EXPECT_DOUBLE_EQ(p.mass.back(), 1.96); // m_L = 1.96 m0
+}
+
+// Guards: relaxation reaches the criterion while the kinetic energy falls, ends at rest, keeps
+// the springs of the relaxed contacts, and leaves the packing force-balanced.
+TEST(UnitPreparation, RelaxesToMechanicalEquilibrium) {
+    dem::PreparationSettings s;
+    s.n = 256;
+    s.phi = 0.78;
+    s.seed = 5;
+    dem::ContactParameters c;
+    c.attraction = 1e-3; // must be ignored: the prepared system is purely repulsive
+    const dem::PreparedState st = dem::prepare(s, c);
+    EXPECT_LT(st.kinetic_energy_per_particle, 1e-8);
+    EXPECT_GT(st.relaxation_steps, 100);
+    for (std::size_t i = 0; i < st.particles.size(); ++i) {
+        ASSERT_EQ(st.particles.vx[i], 0.0);
+        ASSERT_EQ(st.particles.omega[i], 0.0);
+    }
+    // Forces of the relaxed state (without drag, without attraction) nearly balance.
+    dem::ContactParameters repulsive = c;
+    repulsive.attraction = 0.0;
+    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, 0.0, s.dt), repulsive, {});
+    sim.importHistory(st.history);
+    sim.setup(true);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+        worst = std::max(worst, std::hypot(sim.particles().fx[i], sim.particles().fy[i]));
+    EXPECT_LT(worst, 1e-3);
+    EXPECT_LT(sim.observables().max_overlap, 0.05);
+}
+
+// Guards: a placement with no overlap at all is relaxed at once (zero kinetic energy).
+TEST(UnitPreparation, DilutePlacementWithoutForcesIsRelaxedAtOnce) {
+    dem::PreparationSettings s;
+    s.n = 4;
+    s.phi = 0.01;
+    const dem::PreparedState st = dem::prepare(s, {});
+    EXPECT_EQ(st.kinetic_energy_per_particle, 0.0);
+    EXPECT_EQ(st.relaxation_steps, 1);
+}
+
+// Guards: impossible parameters are rejected with the key named.
+TEST(UnitPreparation, RejectsImpossibleParameters) {
+    dem::PreparationSettings s;
+    s.phi = 1.2;
+    try {
+        dem::prepare(s, {});
+        FAIL() << "phi = 1.2 accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("phi"), std::string::npos);
+    }
+}
+
+} // namespace
