@@ -95,7 +95,7 @@ public:
             }
             const bool due = (params_.checkpoint_interval > 0 && step % params_.checkpoint_interval == 0) ||
                              (params_.checkpoint_strain > 0.0 &&
-                              sim_.box().strain() - last_checkpoint_strain >= params_.checkpoint_strain) ||
+                              std::fabs(sim_.box().strain() - last_checkpoint_strain) >= params_.checkpoint_strain) ||
                              (params_.checkpoint_wall > 0.0 && secondsSince(last_checkpoint) >= params_.checkpoint_wall);
             if (due) {
                 checkpoint();
@@ -367,6 +367,8 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
     if (params.shear_rate != box.shearRate()) box.changeShearRate(params.shear_rate);
     const std::int64_t target = params.targetStepFrom(cp.step, box.strain());
     if (target <= cp.step && !branch) {
+        std::error_code ec;
+        std::filesystem::remove(request.file + ".partial", ec); // a crashed writer's leftover
         report.stop = StopReason::AlreadyComplete;
         report.steps_done = cp.step;
         readWindow(report, request.file, params);
