@@ -96,7 +96,13 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
             const double radsum = p.radius[i] + p.radius[j];
             if (rsq < radsum * radsum) {
                 sign_sum += sign(p.torque[i]) * sign(p.torque[j]);
-                max_overlap = std::max(max_overlap, radsum - std::sqrt(rsq));
+                const double overlap = radsum - std::sqrt(rsq);
+                max_overlap = std::max(max_overlap, overlap);
+                if (overlap / radsum > o.max_overlap_fraction) {
+                    o.max_overlap_fraction = overlap / radsum;
+                    o.max_overlap_id_i = p.id[i];
+                    o.max_overlap_id_j = p.id[j];
+                }
             }
         }
     }

@@ -10,6 +10,7 @@
 #include "libdem/state/particles.hpp"
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ struct Observables {
     double fluctuating_kinetic_energy = 0.0; ///< sum m dv^2 / 2, relative to V_x(y)
     double rotational_energy = 0.0;       ///< sum I omega^2 / 2
     double max_overlap = 0.0;             ///< max (d_ij - r_ij) over contacts [d0]
+    double max_overlap_fraction = 0.0;    ///< max (d_ij - r_ij) / d_ij over contacts (not stored)
+    std::int64_t max_overlap_id_i = -1, max_overlap_id_j = -1; ///< the pair of the largest fraction
 };
 
 /// Settings of the local mean-flow profile V_x(y) used by the kinetic stress.

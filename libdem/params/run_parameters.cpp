@@ -55,6 +55,7 @@ void RunParameters::validate() const {
         if (shear_rate == 0.0) bad("shear-rate", 0.0, "is zero, so the strain target cannot be reached: give --steps");
     }
     if (!(skin > 0.0)) bad("skin", skin, "must be > 0");
+    if (!(overlap_guard >= 0.0 && overlap_guard < 1.0)) bad("overlap-guard", overlap_guard, "must lie in [0, 1)");
     if (sample_interval < 1) bad("sample-interval", static_cast<double>(sample_interval), "must be >= 1");
     if (frame_interval < 0) bad("frame-interval", static_cast<double>(frame_interval), "must be >= 0");
     if (!(window_end >= window_start)) bad("window-end", window_end, "must be >= window-start");
@@ -123,6 +124,7 @@ const std::vector<KeyBinding>& bindings() {
         key<I>("steps", [](RunParameters& p) -> auto& { return p.steps; }),
         key<double>("dt", [](RunParameters& p) -> auto& { return p.dt; }),
         key<double>("skin", [](RunParameters& p) -> auto& { return p.skin; }),
+        key<double>("overlap-guard", [](RunParameters& p) -> auto& { return p.overlap_guard; }),
         key<I>("sample-interval", [](RunParameters& p) -> auto& { return p.sample_interval; }),
         key<I>("frame-interval", [](RunParameters& p) -> auto& { return p.frame_interval; }),
         key<double>("window-start", [](RunParameters& p) -> auto& { return p.window_start; }),

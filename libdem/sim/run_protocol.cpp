@@ -56,6 +56,7 @@ Simulation restore(const Checkpoint& cp, const RunParameters& params, const Lees
     SimulationSettings settings;
     settings.skin = params.skin;
     settings.profile_bins = params.profile_bins;
+    settings.max_overlap_fraction = params.overlap_guard;
     Simulation sim(cp.particles, box, params.contact, settings);
     if (sim.forceField().needsHistory()) sim.importHistory(cp.contacts);
     return sim;
@@ -123,7 +124,10 @@ public:
     void checkpoint() {
         writer_.appendCheckpoint(sim_, params_);
         ++report_.checkpoints_written;
+        last_checkpoint_step_ = sim_.stepCount();
     }
+    std::int64_t lastCheckpointStep() const { return last_checkpoint_step_; }
+    void setLastCheckpointStep(std::int64_t step) { last_checkpoint_step_ = step; }
     void event(const std::string& kind, const std::string& detail) {
         writer_.appendEvent(sim_.stepCount(), time(), kind, detail);
     }
@@ -136,12 +140,18 @@ private:
     const RunParameters& params_;
     const RunHooks& hooks_;
     RunReport& report_;
+    std::int64_t last_checkpoint_step_ = -1;
 };
 
 /// Runs the loop; a failure is recorded as a stop event on top of the last checkpoint.
 void runGuarded(ShearLoop& loop, RunFileWriter& writer, Simulation& sim, std::int64_t target) {
     try {
-        loop.run(target);
+        try {
+            loop.run(target);
+        } catch (const NumericalFailure& e) {
+            throw NumericalFailure(std::string(e.what()) + "; " + writer.path() + " keeps the last checkpoint (step " +
+                                   std::to_string(loop.lastCheckpointStep()) + ")");
+        }
     } catch (const std::exception& e) {
         if (writer.isOpen()) {
             try {
@@ -282,6 +292,7 @@ RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool ov
     SimulationSettings settings;
     settings.skin = params.skin;
     settings.profile_bins = params.profile_bins;
+    settings.max_overlap_fraction = params.overlap_guard;
     Simulation sim(std::move(init.particles), init.box, params.contact, settings);
     sim.importHistory(init.history);
     report.relaxation_steps = init.relaxation_steps;
@@ -398,6 +409,7 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
                             quoted(meta.build_type) + ", \"host\": " + quoted(hostName()) + "}");
     for (const std::string& c : changes) writer->appendEvent(cp.step, cp.time, "parameter-changed", c);
     ShearLoop loop(sim, *writer, params, hooks, report);
+    loop.setLastCheckpointStep(cp.step);
     if (physics_changed || branch) {
         // The new segment starts from a checkpoint carrying its own parameters.
         loop.checkpoint();

@@ -3,6 +3,7 @@
 #include "libdem/integrate/velocity_verlet.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -81,11 +82,43 @@ void Simulation::setup(bool sample) {
 void Simulation::step(bool sample) {
     kickDrift(particles_, box_.dt());
     box_.setStep(box_.step() + 1);
+    checkFinite();
     wrapIntoBox();
     if (list_.needsRebuild(particles_, box_)) list_.build(particles_, box_);
     evaluate(sample, true);
     kick(particles_, box_.dt());
-    if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_);
+    if (sample) {
+        observables_ = measure(particles_, box_, list_, virials_, profile_);
+        checkOverlap();
+    }
+}
+
+void Simulation::checkFinite() const {
+    const Particles& p = particles_;
+    bool finite = true;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        finite &= std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i]);
+    if (finite) return;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i])) continue;
+        std::ostringstream m;
+        m.precision(6);
+        m << "step " << box_.step() << ": particle id " << p.id[i] << " has a non-finite state (x = " << p.x[i]
+          << ", y = " << p.y[i] << ", vx = " << p.vx[i] << ", vy = " << p.vy[i] << ", omega = " << p.omega[i]
+          << ", fx = " << p.fx[i] << ", fy = " << p.fy[i] << ")";
+        throw NumericalFailure(m.str());
+    }
+}
+
+void Simulation::checkOverlap() const {
+    const double limit = settings_.max_overlap_fraction;
+    if (limit <= 0.0 || observables_.max_overlap_fraction <= limit) return;
+    std::ostringstream m;
+    m.precision(4);
+    m << "step " << box_.step() << ": particles id " << observables_.max_overlap_id_i << " and "
+      << observables_.max_overlap_id_j << " overlap by " << observables_.max_overlap_fraction
+      << " of their contact distance (guard: " << limit << "; dt too large, or kn too soft for the load?)";
+    throw NumericalFailure(m.str());
 }
 
 double Simulation::kineticEnergyPerParticle() const {

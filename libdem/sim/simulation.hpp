@@ -11,6 +11,7 @@
 #include "libdem/state/particles.hpp"
 
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace dem {
@@ -19,6 +20,15 @@ struct SimulationSettings {
     double skin = 0.3;     ///< Verlet skin [d0]
     int profile_bins = 0;  ///< bins of V_x(y) for the kinetic stress; 0 = about 2 d0 wide
     double drag = 0.0;     ///< extra viscous force -drag * v (preparation only, as LAMMPS fix viscous)
+    /// Guard: a sampled overlap (d_ij - r) / d_ij above this stops the run (0: no limit).
+    double max_overlap_fraction = 0.6;
+};
+
+/// The state became unphysical (non-finite values, or an overlap past the guard); the message
+/// names the step and the particle(s).
+class NumericalFailure : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
 };
 
 class Simulation {
@@ -36,6 +46,8 @@ public:
     /// a run starts. Velocities are the full-step ones.
     void setup(bool sample);
     /// One velocity Verlet step; `sample` computes the virials and observables at the new step.
+    /// Throws NumericalFailure when a position or velocity becomes non-finite, or a sampled
+    /// overlap exceeds the guard.
     void step(bool sample);
 
     const Particles& particles() const { return particles_; }
@@ -55,6 +67,8 @@ public:
 
 private:
     void wrapIntoBox();
+    void checkFinite() const;
+    void checkOverlap() const;
     void evaluate(bool sample, bool update_history);
 
     Particles particles_;

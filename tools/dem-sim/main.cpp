@@ -5,6 +5,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -39,6 +40,7 @@ po::options_description sceneOptions(dem::RunParameters& p) {
         ("steps", po::value(&p.steps)->default_value(p.steps), "target shear steps (total for the run); -1: from strain [-]")
         ("dt", po::value(&p.dt)->default_value(p.dt), "time step [sqrt(m0/kn)]")
         ("skin", po::value(&p.skin)->default_value(p.skin), "Verlet skin [d0]")
+        ("overlap-guard", po::value(&p.overlap_guard)->default_value(p.overlap_guard), "stop when a sampled overlap exceeds this fraction of d_ij; 0: off [-]")
         ("sample-interval", po::value(&p.sample_interval)->default_value(p.sample_interval), "steps between observable samples [-]")
         ("frame-interval", po::value(&p.frame_interval)->default_value(p.frame_interval), "steps between snapshot frames; 0: first and last only [-]")
         ("window-start", po::value(&p.window_start)->default_value(p.window_start), "sampling window start [strain]")
@@ -188,9 +190,15 @@ int main(int argc, char** argv) {
                 std::printf(", %.3g particle-steps/s", steps * n / r.shear_wall_seconds);
             std::printf("); whole run %.2f s\n", r.wall_seconds);
         }
-        std::printf("window %.3g <= strain <= %.3g averages:\n", params.window_start, params.window_end);
-        for (const dem::WindowAverage& a : r.window)
-            std::printf("  %-28s %14.6e  (%zu samples)\n", a.name.c_str(), a.mean, a.samples);
+        const bool any = std::any_of(r.window.begin(), r.window.end(), [](const auto& a) { return a.samples > 0; });
+        if (!any) {
+            std::printf("no samples in the window %.3g <= strain <= %.3g (set --window-start/--window-end)\n",
+                        params.window_start, params.window_end);
+        } else {
+            std::printf("window %.3g <= strain <= %.3g averages:\n", params.window_start, params.window_end);
+            for (const dem::WindowAverage& a : r.window)
+                std::printf("  %-28s %14.6e  (%zu samples)\n", a.name.c_str(), a.mean, a.samples);
+        }
         if (r.stop == dem::StopReason::Signal) return 128 + r.signal;
     } catch (const std::exception& e) {
         progress.finish();
