@@ -7,7 +7,10 @@ target_compile_definitions(dem-unit-tests PRIVATE
   DEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   DEM_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
 include(GoogleTest)
-gtest_discover_tests(dem-unit-tests DISCOVERY_TIMEOUT 60)
+# ctest -j2 runs two test processes at once on two cores: one OpenMP thread each (tests that
+# compare thread counts set them explicitly), and no spinning at barriers.
+set(DEM_TEST_ENV "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+gtest_discover_tests(dem-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DEM_TEST_ENV}")
 
 # Interoperability and cross-checks that drive the installed tools (system Python: numpy, h5py).
 set(DEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy and h5py (Debian packages)")
@@ -31,3 +34,6 @@ add_test(NAME reader_mutation_fuzz
 add_test(NAME interop_h5py_mdanalysis
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop/check_mdanalysis.py ${PROJECT_BINARY_DIR}
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/interop)
+
+get_property(dem_script_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${dem_script_tests} PROPERTIES ENVIRONMENT "${DEM_TEST_ENV}")

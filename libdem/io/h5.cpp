@@ -289,29 +289,42 @@ Series Series::open(hid_t loc, const std::string& name, hid_t mem_type) {
     return s;
 }
 
-Series Series::createStrings(hid_t loc, const std::string& name) {
-    Handle t(H5Tcopy(H5T_C_S1));
-    H5Tset_size(t.id(), H5T_VARIABLE);
-    H5Tset_cset(t.id(), H5T_CSET_UTF8);
-    // HDF5 filters cannot apply to variable-length data: string series carry no checksum.
-    Series s = create(loc, name, t.id(), {}, 64, false);
+Series Series::createStrings(hid_t loc, const std::string& name, std::size_t width) {
+    Handle t = stringType(width);
+    std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{64};
+    Handle space(H5Screate_simple(1, dims.data(), maxdims.data()));
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.id(), 1, chunk.data());
+    H5Pset_deflate(dcpl.id(), 4);
+    H5Pset_fletcher32(dcpl.id());
+    Series s;
+    s.dataset_ = Handle(check(H5Dcreate2(loc, name.c_str(), t.id(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+                              loc, "cannot create dataset '" + name + "'"));
     s.mem_type_ = t.id();
     s.owned_type_ = std::move(t);
+    s.string_width_ = width;
     return s;
 }
 
 Series Series::openStrings(hid_t loc, const std::string& name) {
-    Handle t(H5Tcopy(H5T_C_S1));
-    H5Tset_size(t.id(), H5T_VARIABLE);
-    H5Tset_cset(t.id(), H5T_CSET_UTF8);
-    Series s = open(loc, name, t.id());
+    Series s;
+    s.dataset_ = openDataset(loc, name);
+    Handle t(H5Dget_type(s.dataset_.id()));
+    if (H5Tget_class(t.id()) != H5T_STRING || H5Tis_variable_str(t.id()) > 0)
+        fail(loc, "dataset '" + name + "' is not a fixed-width string series");
+    s.string_width_ = H5Tget_size(t.id());
+    s.mem_type_ = t.id();
     s.owned_type_ = std::move(t);
+    std::vector<hsize_t> dims = dimensions(s.dataset_.id());
+    if (dims.size() != 1) fail(loc, "dataset '" + name + "' is not 1-D");
+    s.rows_ = dims[0];
     return s;
 }
 
 void Series::appendString(const std::string& text) {
-    const char* p = text.c_str();
-    append(&p);
+    std::string row(string_width_, '\0');
+    row.replace(0, std::min(text.size(), string_width_ - 1), text, 0, string_width_ - 1);
+    append(row.data());
 }
 
 void Series::append(const void* row) { appendRows(row, 1); }

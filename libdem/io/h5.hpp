@@ -83,11 +83,14 @@ public:
     static Series create(hid_t loc, const std::string& name, hid_t mem_type,
                          const std::vector<hsize_t>& tail, hsize_t chunk_rows, bool checksum = true);
     static Series open(hid_t loc, const std::string& name, hid_t mem_type);
-    /// A 1-D series of variable-length UTF-8 strings.
-    static Series createStrings(hid_t loc, const std::string& name);
+    /// A 1-D series of fixed-width UTF-8 strings (NUL-terminated, at most width - 1 bytes each),
+    /// compressed and checksummed like every other series. (Variable-length strings cannot carry
+    /// a checksum, and a corrupted global heap can hang the HDF5 library.)
+    static Series createStrings(hid_t loc, const std::string& name, std::size_t width);
     static Series openStrings(hid_t loc, const std::string& name);
     /// Append one row of prod(tail) elements.
     void append(const void* row);
+    /// Longer texts are cut at width - 1 bytes.
     void appendString(const std::string& text);
     /// Append `rows` rows at once (contiguous).
     void appendRows(const void* data, hsize_t rows);
@@ -97,6 +100,7 @@ public:
 private:
     Handle dataset_;
     Handle owned_type_; ///< the string type, when this series owns one
+    std::size_t string_width_ = 0;
     hid_t mem_type_ = H5I_INVALID_HID;
     std::vector<hsize_t> tail_;
     hsize_t rows_ = 0;

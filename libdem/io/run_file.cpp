@@ -15,6 +15,7 @@ const char* const kFrameStep = "/particles/all/position/step";
 const char* const kFrameTime = "/particles/all/position/time";
 constexpr int kStateColumns = 8; // x y vx vy omega fx fy torque
 constexpr int kBoxColumns = 8;   // lx ly xlo ylo shear_rate dt reference_offset reference_strain
+constexpr std::size_t kTextWidth = 4096; // bytes per parameters text or event detail (NUL included)
 
 /// Time-dependent frame elements: name under /particles/all and trailing shape (N = 0 marker).
 struct FrameElement {
@@ -183,12 +184,14 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     h5::Series::create(cp.id(), "contact_springs", H5T_NATIVE_DOUBLE, {2}, 4096);
     h5::Series::create(cp.id(), "frames", H5T_NATIVE_INT64, {}, 64);
     h5::Series::create(cp.id(), "samples", H5T_NATIVE_INT64, {}, 64);
-    h5::Series::createStrings(cp.id(), "parameters");
+    h5::Series::createStrings(cp.id(), "parameters", kTextWidth);
 
     h5::Handle ev = h5::createGroup(f, "events");
     h5::Series::create(ev.id(), "step", H5T_NATIVE_INT64, {}, 256);
     h5::Series::create(ev.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
-    for (const char* name : kEventStrings) h5::Series::createStrings(ev.id(), name);
+    h5::Series::createStrings(ev.id(), "wall_clock", 32);
+    h5::Series::createStrings(ev.id(), "kind", 32);
+    h5::Series::createStrings(ev.id(), "detail", kTextWidth);
     openSeries();
 }
 

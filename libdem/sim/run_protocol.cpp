@@ -302,7 +302,7 @@ RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool ov
 
     RunFileWriter writer(params.out, params, meta, sim);
     writer.appendEvent(0, 0.0, "created",
-                       "{\"scene\": " + quoted(meta.scene_text) + ", \"parameters\": " + quoted(parametersToText(params)) +
+                       "{\"scene\": \"/parameters/scene\", \"parameters\": " + quoted(parametersToText(params)) +
                            ", \"version\": " + quoted(meta.creator_version) + ", \"build_type\": " +
                            quoted(meta.build_type) + ", \"host\": " + quoted(hostName()) + "}");
     if (params.from_lammps.empty()) {

@@ -138,7 +138,7 @@ def main():
     # SIGKILL at random moments; each time restart from the last checkpoint.
     # Start from a stored state, so that commits begin at once and every kill lands in the run.
     long = base + ["--from-lammps", "flowing.data", "--attraction", "1e-3", "--shear-rate", "1e-2",
-                   "--steps", "12000"]
+                   "--steps", "40000"]
     r = run([sim] + long + ["--checkpoint-interval", "300", "--out", "uninterrupted.h5"])
     check(r.returncode == 0, "the uninterrupted reference run")
     rng = random.Random(7)
@@ -147,7 +147,7 @@ def main():
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     kills = 0
     while kills < args.kills:
-        time.sleep(rng.uniform(0.1, 0.8))
+        time.sleep(rng.uniform(0.1, 0.5))
         if p.poll() is not None:
             break
         p.send_signal(signal.SIGKILL)
@@ -164,6 +164,7 @@ def main():
         check(ok, f"after SIGKILL {kills} the file ends at its last checkpoint (step {steps[-1]})")
         p = subprocess.Popen([sim, "--restart", target, "-q"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     p.wait()
+    check(kills >= 2, f"the run was killed {kills} times (at least 2 needed for the test to mean something)")
     check(p.returncode == 0, f"the run finishes after {kills} SIGKILLs")
     if p.returncode == 0:
         a, b = final_state("uninterrupted.h5"), final_state(target)
@@ -177,16 +178,19 @@ def main():
               f"the event log records every restart ({kinds.count('restarted')} of {kills})")
     check(not os.path.exists(target + ".partial"), "no working copy is left behind")
 
-    # SIGTERM and SIGINT: checkpoint, clean exit with 128 + signal, restart completes.
+    # SIGTERM and SIGINT: checkpoint, clean exit with 128 + signal; the restart continues exactly
+    # (--verify replays the segment across the signal's checkpoint bit for bit).
+    endless = [a for a in long if a != "40000"]
+    endless[endless.index("--steps") + 1:endless.index("--steps") + 1] = ["100000000"]
     for sig in (signal.SIGTERM, signal.SIGINT):
         out = f"signalled-{sig.name}.h5"
-        p = subprocess.Popen([sim] + long + ["--out", out],
+        p = subprocess.Popen([sim] + endless + ["--checkpoint-interval", "1000", "--out", out],
                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-        for _ in range(200):
+        for _ in range(400):
             time.sleep(0.05)
             if os.path.exists(out):
                 break
-        time.sleep(0.3)
+        time.sleep(0.5)
         p.send_signal(sig)
         stdout, _ = p.communicate()
         check(p.returncode == 128 + sig.value and "stopped by signal" in stdout,
@@ -194,19 +198,22 @@ def main():
         ev = events(out, log)
         check(ev and ev[-1]["kind"] == "stopped" and ev[-1]["detail"].get("reason") == "signal",
               f"{sig.name}: the event log ends with 'stopped' (signal)")
-        r = run([sim, "--restart", out, "-q"])
-        check(r.returncode == 0 and final_state(out) == final_state("uninterrupted.h5"),
-              f"{sig.name}: the restarted run ends bit-identical to the uninterrupted one")
+        with h5py.File(out, "r") as f:
+            stopped_at = int(f["checkpoints/step"][-1])
+        r = run([sim, "--restart", out, "--steps", str(stopped_at + 700), "-q"])
+        v = run([sim, "--verify", out])
+        check(r.returncode == 0 and v.returncode == 0 and "0 differ" in v.stdout,
+              f"{sig.name}: stopped at step {stopped_at}; the restart continues and every segment replays bit for bit")
 
     # Restart refuses silent physics changes; --change records them.
     shutil.copy("uninterrupted.h5", "changed.h5")
     before = digest("changed.h5")
-    r = run([sim, "--restart", "changed.h5", "--steps", "13000", "--shear-rate", "2e-2", "-q"])
+    r = run([sim, "--restart", "changed.h5", "--steps", "41000", "--shear-rate", "2e-2", "-q"])
     check(r.returncode != 0 and "shear-rate" in r.stderr and "--change" in r.stderr and digest("changed.h5") == before,
           "a restart with another shear rate is refused without --change, file untouched")
-    r = run([sim, "--restart", "changed.h5", "--steps", "13000", "--N", "100", "--change", "-q"])
+    r = run([sim, "--restart", "changed.h5", "--steps", "41000", "--N", "100", "--change", "-q"])
     check(r.returncode != 0 and "N" in r.stderr and digest("changed.h5") == before, "N can never change within a run")
-    r = run([sim, "--restart", "changed.h5", "--steps", "13000", "--shear-rate", "2e-2", "--change", "-q"])
+    r = run([sim, "--restart", "changed.h5", "--steps", "41000", "--shear-rate", "2e-2", "--change", "-q"])
     ev = events("changed.h5", log)
     changed = [e for e in ev if e["kind"] == "parameter-changed" and e["detail"]["key"] == "shear-rate"]
     check(r.returncode == 0 and changed and changed[0]["detail"]["to"] == 0.02,

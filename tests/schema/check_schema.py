@@ -823,8 +823,8 @@ def check_events(f, report, fresh):
     scene = read_or_none(f, "/parameters/scene")
     if scene is not None:
         scene = scene.decode("utf-8") if isinstance(scene, bytes) else str(scene)
-        if d0.get("scene") != scene:
-            report(f"{E}/detail[0] (created): scene differs from /parameters/scene")
+        if d0.get("scene") != "/parameters/scene":
+            report(f"{E}/detail[0] (created): scene must name /parameters/scene")
     texts = read_or_none(f, "/checkpoints/parameters")
     if texts is not None and len(texts):
         t0 = texts[0].decode("utf-8") if isinstance(texts[0], bytes) else str(texts[0])
