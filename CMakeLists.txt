@@ -25,6 +25,7 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 add_subdirectory(libdem)
 add_subdirectory(libanalysis)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(DEM_BUILD_TESTS)
   enable_testing()

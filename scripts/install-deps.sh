@@ -7,7 +7,7 @@ packages=(
   libhdf5-dev hdf5-tools libeigen3-dev libboost-program-options-dev libfftw3-dev
   libgtest-dev libcairo2-dev
   lammps
-  python3-numpy python3-h5py python3-mdanalysis
+  python3-numpy python3-h5py python3-mdanalysis python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

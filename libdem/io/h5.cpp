@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 
 namespace dem::h5 {
@@ -20,6 +21,21 @@ hid_t check(hid_t id, hid_t loc, const std::string& what) {
 
 void checkStatus(herr_t status, hid_t loc, const std::string& what) {
     if (status < 0) fail(loc, what);
+}
+
+/// A chunk whose index entry is lost reads as the fill value without an error: make that value
+/// one no writer produces (NaN, INT64_MIN), so readers that validate what they read catch it.
+void setCorruptionFill(hid_t dcpl, hid_t type) {
+    if (H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        H5Pset_fill_value(dcpl, H5T_NATIVE_DOUBLE, &nan);
+    } else if (H5Tequal(type, H5T_NATIVE_INT64) > 0) {
+        const std::int64_t lowest = std::numeric_limits<std::int64_t>::min();
+        H5Pset_fill_value(dcpl, H5T_NATIVE_INT64, &lowest);
+    } else if (H5Tequal(type, H5T_NATIVE_INT32) > 0) {
+        const std::int32_t lowest = std::numeric_limits<std::int32_t>::min();
+        H5Pset_fill_value(dcpl, H5T_NATIVE_INT32, &lowest);
+    }
 }
 
 Handle stringType(std::size_t length) {
@@ -229,6 +245,7 @@ static void writeFixed(hid_t loc, const std::string& name, hid_t type, const voi
     if (!empty) {
         H5Pset_chunk(dcpl.id(), static_cast<int>(dims.size()), dims.data());
         H5Pset_fletcher32(dcpl.id());
+        setCorruptionFill(dcpl.id(), type);
     }
     Handle d(check(H5Dcreate2(loc, name.c_str(), type, s.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
                    loc, "cannot create dataset '" + name + "'"));
@@ -272,6 +289,7 @@ Series Series::create(hid_t loc, const std::string& name, hid_t mem_type,
     H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
     // Checksummed chunks: a corrupted file reads as an error, never as silently wrong numbers.
     if (checksum) H5Pset_fletcher32(dcpl.id());
+    setCorruptionFill(dcpl.id(), mem_type);
     s.dataset_ = Handle(check(H5Dcreate2(loc, name.c_str(), mem_type, space.id(), H5P_DEFAULT, dcpl.id(),
                                          H5P_DEFAULT),
                               loc, "cannot create dataset '" + name + "'"));

@@ -1,6 +1,7 @@
 #include "libdem/io/run_file.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fcntl.h>
@@ -44,6 +45,21 @@ void syncPath(const std::string& path, bool directory) {
 std::string parentDirectory(const std::string& path) {
     const std::filesystem::path p = std::filesystem::absolute(path).parent_path();
     return p.empty() ? std::string(".") : p.string();
+}
+
+/// What every stored particle set must satisfy; a violation means a damaged file.
+void validateParticles(const Particles& p, const std::string& path, const std::string& where) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        auto bad = [&](const std::string& what) {
+            throw h5::H5Error(path + ": " + where + ": particle " + std::to_string(i) + " (id " + std::to_string(p.id[i]) +
+                              ") has " + what + " (damaged file?)");
+        };
+        if (p.id[i] < 1 || (i > 0 && p.id[i] <= p.id[i - 1])) bad("an id out of order or below 1");
+        if (!(p.radius[i] > 0.0) || !std::isfinite(p.radius[i])) bad("a non-positive diameter");
+        if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i])) bad("a non-positive mass");
+        if (!std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i] + p.fx[i] + p.fy[i] + p.torque[i]))
+            bad("a non-finite position, velocity, spin, force or torque");
+    }
 }
 
 } // namespace
@@ -456,8 +472,13 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
         p.fy[i] = row[6];
         p.torque[i] = row[7];
     }
+    validateParticles(p, path_, "checkpoint " + std::to_string(k));
     const std::vector<double> b = h5::readDoubleRows(f, cp + "box", k, 1);
     if (b.size() != kBoxColumns) throw h5::H5Error(path_ + ": checkpoint box must have 8 columns");
+    for (double v : b)
+        if (!std::isfinite(v)) throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has a non-finite box (damaged file?)");
+    if (!(b[0] > 0.0 && b[1] > 0.0 && b[5] > 0.0))
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has a non-positive box or time step (damaged file?)");
     c.box = LeesEdwardsBox(b[0], b[1], b[4], b[5]);
     c.box.setOrigin(b[2], b[3]);
     c.box.setReference(h5::readIntRows(f, cp + "box_reference_step", k, 1).at(0), b[6], b[7]);
@@ -541,6 +562,11 @@ Frame RunFileReader::frame(std::size_t k) const {
     }
     const std::vector<double> edges = h5::readDoubleRow(f, g + "/box/edges/value", k);
     if (edges.size() != 9) throw h5::H5Error(path_ + ": box/edges must be 3x3");
+    validateParticles(p, path_, "frame " + std::to_string(k));
+    for (double v : fr.pressure)
+        if (!std::isfinite(v)) throw h5::H5Error(path_ + ": frame " + std::to_string(k) + " has a non-finite pressure (damaged file?)");
+    for (double v : edges)
+        if (!std::isfinite(v)) throw h5::H5Error(path_ + ": frame " + std::to_string(k) + " has a non-finite box (damaged file?)");
     fr.lx = edges[0];
     fr.ly = edges[4];
     fr.offset = h5::readDoubleRow(f, g + "/box/lees_edwards/offset/value", k).at(0);
