@@ -101,6 +101,15 @@ def main():
         rows = [r for r in s if r["shear_rate"] == rate]
         best_skin[rate] = min(rows, key=lambda r: r["ns_per_particle_step"])
 
+    skin_default = {r["shear_rate"]: r["ns_per_particle_step"] for r in s if abs(r["skin"] - 0.3) < 1e-9}
+    exps = [math.log(b["relative_error"] / a["relative_error"]) / math.log(b["N"] / a["N"]) for a, b in zip(n, n[1:])]
+    size_text = ("Exponents of the relative error between successive sizes: " +
+                 ", ".join(f"N {a['N']:.0f} -> {b['N']:.0f}: {x:+.2f}" for a, b, x in zip(n, n[1:], exps)) +
+                 " (independent samples would give -0.50). The cost grows as N.")
+    if any(x > 0 for x in exps):
+        size_text += (" Where the error grows with N, the larger system had not left its start-up transient by the "
+                      "window's start (compare the means): the window then holds a slow drift, which block "
+                      "averaging counts as error. Larger boxes need a later window start.")
     text = f"""# What accuracy costs in time
 
 Regenerate everything on this page (tables and `accuracy.png`) with one command:
@@ -122,9 +131,10 @@ starts from the same relaxed configuration ({comments.get('timestep', [''])[-1]}
 {md_table(t, [('dt', 'dt'), ('sigma_xy', 'shear_stress'), ('err sigma_xy', 'err_shear_stress'), ('z', 'coordination'), ('err z', 'err_coordination'), ('Omega', 'omega'), ('err Omega', 'err_omega'), ('C_tau', 'ctau'), ('err C_tau', 'err_ctau'), ('s per unit strain', 'wall_seconds_per_strain')], {'dt': '{:g}', 'sigma_xy': '{:.6g}'})}
 At the paper's dt = 2.5e-3 the averaged shear stress differs from the reference by
 {default['err_shear_stress']:.1e} (relative), z by {default['err_coordination']:.1e}, Omega by {default['err_omega']:.1e} and
-C_tau by {default['err_ctau']:.1e}, for {ref['wall_seconds_per_strain'] / default['wall_seconds_per_strain']:.0f} times less wall time than the reference. These
-differences are of the size of the sample-to-sample noise of a short protocol (trajectories of a
-dense granular flow decorrelate whatever dt is), so they bound the time-step error from above.
+C_tau by {default['err_ctau']:.1e}, for {ref['wall_seconds_per_strain'] / default['wall_seconds_per_strain']:.0f} times less wall time than the reference. The errors
+shrink with dt, but not at a clean order: the trajectories of a dense granular flow separate
+whatever the step, so part of each difference is the sampling noise of a short protocol, and the
+numbers bound the time-step error from above.
 
 ### A single binary collision
 
@@ -151,15 +161,16 @@ Rebuild frequency and cost per particle-step, dry, phi = 0.80, at a low and a hi
 
 {md_table(s, [('shear rate', 'shear_rate'), ('skin [d0]', 'skin'), ('rebuilds per 1000 steps', 'builds_per_1000_steps'), ('ns per particle-step', 'ns_per_particle_step')], {'shear_rate': '{:g}', 'skin': '{:g}'})}
 The skin changes no result (the force sums do not depend on which extra pairs the list holds), only
-the cost. Cheapest here: skin {best_skin[min(best_skin)]['skin']:g} at rate {min(best_skin):g} and {best_skin[max(best_skin)]['skin']:g} at rate {max(best_skin):g}.
+the cost. Cheapest here: skin {best_skin[min(best_skin)]['skin']:g} at rate {min(best_skin):g} ({best_skin[min(best_skin)]['ns_per_particle_step']:.0f} ns) and {best_skin[max(best_skin)]['skin']:g} at rate {max(best_skin):g} ({best_skin[max(best_skin)]['ns_per_particle_step']:.0f} ns); the default 0.3 costs {skin_default[min(best_skin)]:.0f} and {skin_default[max(best_skin)]:.0f} ns.
+A thin skin rebuilds often (the rebuild count grows as 1/skin at the high rate), a thick one
+carries more pairs per particle; single runs on a shared machine scatter by about 10 %.
 
 ## System size
 
 Statistical error of the window average of sigma_xy ({comments.get('size', [''])[-1]}).
 
 {md_table(n, [('N', 'N'), ('sigma_xy', 'shear_stress'), ('standard error', 'standard_error'), ('relative error', 'relative_error'), ('wall time [s]', 'wall_seconds')], {'N': '{:.0f}', 'shear_stress': '{:.6g}'})}
-The error falls roughly as N^-1/2 for the same strain window, while the cost grows as N: a
-user buys error bars with N or with a longer window at about the same price.
+{size_text}
 
 ## Precision
 
@@ -172,9 +183,10 @@ speed/accuracy row for it.
   collision errors near 1e-3, energy drift of order 1e-8 per unit time without damping, and
   averaged observables indistinguishable from a ten times smaller step within the noise of the
   protocol. dem-sim warns when dt exceeds 1/50 of the lightest pair's contact time.
-- **skin = 0.3 d0** (the default, as in the LAMMPS peer): within a few per cent of the cheapest
-  skin at both rates, and results do not depend on it.
-- **N and window**: pick N for the error bar you need, from the size table.
+- **skin = 0.3 d0** (the default, as in the LAMMPS peer): close to the cheapest skin at both
+  rates (table above), and results do not depend on it.
+- **N and window**: the error bar of a window average falls with N and with the window length;
+  start the window after the transient (the paper's 8 <= strain <= 10 is far past it).
 """
     with open(f"{docs}/accuracy.md", "w") as f:
         f.write(text)

@@ -7,7 +7,7 @@ mode=${2:-}
 docs="$here/../../docs"
 tables=$(mktemp)
 machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(date -u +%Y-%m-%d)"
-"$build/bench/dem-bench-accuracy" $mode | tee "$tables"
+OMP_NUM_THREADS=1 "$build/bench/dem-bench-accuracy" $mode | tee "$tables"
 /usr/bin/python3 "$here/report.py" "$tables" "$docs" "$machine"
 cp "$tables" "$docs/accuracy-tables.csv"
 echo "wrote $docs/accuracy.md, $docs/accuracy.png and $docs/accuracy-tables.csv"

@@ -349,7 +349,9 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
 
     RunParameters params = cp.parameters;
     std::vector<std::string> changes;
-    for (const auto& [key, value] : request.set) {
+    for (const auto& entry : request.set) {
+        const std::string& key = entry.first;
+        const ParameterValue& value = entry.second;
         RunParameters probe = params;
         setParameter(probe, {key, value});
         const auto before = physicsParameters(params), after = physicsParameters(probe);
