@@ -20,7 +20,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 dem::Particles twoDisks(double v, double gap) {
     dem::Particles p;
@@ -66,14 +68,17 @@ void collision() {
                 if (t_in >= 0 && g >= 0 && gap_before < 0) t_out = t - dt * g / (g - gap_before);
                 gap_before = g;
             }
-            for (int k = 0; k < 10; ++k) sim.step(false);
+            for (int k = 0; k < 10; ++k)
+                sim.step(false);
             const double restitution = (sim.particles().vx[1] - sim.particles().vx[0]) / v;
             err_e += std::fabs(restitution - e) / e / phases;
             err_t += std::fabs(t_out - t_in - tc) / tc / phases;
         }
         std::printf("%.6g,%.6e,%.6e,%d\n", dt, err_e, err_t, static_cast<int>(std::ceil(tc / dt)));
     }
-    std::printf("# analytic restitution %.12g, contact time %.12g (kn = 1, gamma_n = 1, m_red = 0.5)\n\n", e, tc);
+    std::printf(
+        "# analytic restitution %.12g, contact time %.12g (kn = 1, gamma_n = 1, m_red = 0.5)\n\n",
+        e, tc);
 }
 
 double potentialEnergy(const dem::Simulation& sim) {
@@ -85,7 +90,8 @@ double potentialEnergy(const dem::Simulation& sim) {
             const std::uint32_t j = list.neighbor(s);
             const dem::Separation d = sim.box().separation(p.x[i], p.y[i], p.x[j], p.y[j]);
             const double r = std::hypot(d.dx, d.dy), overlap = p.radius[i] + p.radius[j] - r;
-            if (overlap > 0) u += 0.25 * sim.forceField().parameters().kn * overlap * overlap; // half per side
+            if (overlap > 0)
+                u += 0.25 * sim.forceField().parameters().kn * overlap * overlap; // half per side
         }
     return u;
 }
@@ -114,7 +120,8 @@ void energy(bool quick) {
         s.max_overlap_fraction = 0.0;
         dem::Simulation relax(start, dem::LeesEdwardsBox(l, l, 0.0, 2.5e-3), c, s);
         relax.setup(false);
-        for (int k = 0; k < 4000; ++k) relax.step(false);
+        for (int k = 0; k < 4000; ++k)
+            relax.step(false);
         start = relax.particles();
     }
     for (std::size_t i = 0; i < start.size(); ++i) {
@@ -146,11 +153,13 @@ struct Averages {
 
 /// Shear from one relaxed configuration with time step dt; averages over strain [from, to],
 /// sampled every `every` of strain (the same strain points for every dt).
-Averages shearAverages(const dem::PreparedState& st, const dem::ContactParameters& c, double rate, double dt,
-                       double from, double to, double every, double skin = 0.3, std::int64_t* builds = nullptr) {
+Averages shearAverages(const dem::PreparedState& st, const dem::ContactParameters& c, double rate,
+                       double dt, double from, double to, double every, double skin = 0.3,
+                       std::int64_t* builds = nullptr) {
     dem::SimulationSettings s;
     s.skin = skin;
-    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, rate, dt), c, s);
+    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, rate, dt),
+                        c, s);
     sim.importHistory(st.history);
     sim.setup(false);
     const std::int64_t sample_steps = std::llround(every / (rate * dt));
@@ -186,7 +195,9 @@ dem::PreparedState relaxed(int n, double phi, std::uint64_t seed) {
 }
 
 void timestep(bool quick) {
-    std::printf("# timestep\ndt,shear_stress,coordination,omega,ctau,err_shear_stress,err_coordination,err_omega,"
+    std::printf("# "
+                "timestep\ndt,shear_stress,coordination,omega,ctau,err_shear_stress,err_"
+                "coordination,err_omega,"
                 "err_ctau,wall_seconds_per_strain\n");
     const int n = quick ? 256 : 512;
     const dem::PreparedState st = relaxed(n, 0.80, 7);
@@ -195,15 +206,20 @@ void timestep(bool quick) {
     const double rate = 1e-2, from = 0.05, to = quick ? 0.1 : 0.2, every = 0.0025;
     const Averages ref = shearAverages(st, c, rate, 2.5e-4, from, to, every);
     auto row = [&](double dt, const Averages& a) {
-        std::printf("%.6g,%.10g,%.10g,%.10g,%.10g,%.4e,%.4e,%.4e,%.4e,%.4g\n", dt, a.shear_stress, a.coordination, a.omega,
-                    a.ctau, std::fabs(a.shear_stress - ref.shear_stress) / std::fabs(ref.shear_stress),
+        std::printf("%.6g,%.10g,%.10g,%.10g,%.10g,%.4e,%.4e,%.4e,%.4e,%.4g\n", dt, a.shear_stress,
+                    a.coordination, a.omega, a.ctau,
+                    std::fabs(a.shear_stress - ref.shear_stress) / std::fabs(ref.shear_stress),
                     std::fabs(a.coordination - ref.coordination) / ref.coordination,
-                    std::fabs(a.omega - ref.omega) / std::fabs(ref.omega), std::fabs(a.ctau - ref.ctau), a.wall_per_strain);
+                    std::fabs(a.omega - ref.omega) / std::fabs(ref.omega),
+                    std::fabs(a.ctau - ref.ctau), a.wall_per_strain);
     };
     row(2.5e-4, ref);
-    for (double dt : {5e-4, 1e-3, 2.5e-3, 5e-3, 1e-2}) row(dt, shearAverages(st, c, rate, dt, from, to, every));
-    std::printf("# N = %d, phi = 0.80, a = 1e-3, rate %g, averages over %g <= strain <= %g; errors relative to "
-                "dt = 2.5e-4 (C_tau: absolute)\n\n", n, rate, from, to);
+    for (double dt : {5e-4, 1e-3, 2.5e-3, 5e-3, 1e-2})
+        row(dt, shearAverages(st, c, rate, dt, from, to, every));
+    std::printf("# N = %d, phi = 0.80, a = 1e-3, rate %g, averages over %g <= strain <= %g; errors "
+                "relative to "
+                "dt = 2.5e-4 (C_tau: absolute)\n\n",
+                n, rate, from, to);
 }
 
 void skin(bool quick) {
@@ -215,9 +231,11 @@ void skin(bool quick) {
         for (double s : {0.05, 0.1, 0.2, 0.3, 0.5, 0.8}) {
             const int steps = quick ? 500 : 2000;
             std::int64_t builds = 0;
-            const Averages a = shearAverages(st, c, rate, 2.5e-3, 0.0, rate * 2.5e-3 * steps, rate * 2.5e-3 * steps, s, &builds);
+            const Averages a = shearAverages(st, c, rate, 2.5e-3, 0.0, rate * 2.5e-3 * steps,
+                                             rate * 2.5e-3 * steps, s, &builds);
             const double strain = rate * 2.5e-3 * steps;
-            std::printf("%.6g,%.3g,%.4g,%.4g\n", rate, s, 1000.0 * static_cast<double>(builds) / steps,
+            std::printf("%.6g,%.3g,%.4g,%.4g\n", rate, s,
+                        1000.0 * static_cast<double>(builds) / steps,
                         1e9 * a.wall_per_strain * strain / (static_cast<double>(steps) * n));
         }
     }
@@ -232,12 +250,15 @@ double standardError(const std::vector<double>& x) {
     std::vector<double> means;
     for (int b = 0; b < blocks; ++b) {
         double m = 0.0;
-        for (std::size_t k = 0; k < per; ++k) m += x[b * per + k];
+        for (std::size_t k = 0; k < per; ++k)
+            m += x[b * per + k];
         means.push_back(m / per);
     }
     double mean = 0.0, var = 0.0;
-    for (double m : means) mean += m / blocks;
-    for (double m : means) var += (m - mean) * (m - mean) / (blocks - 1);
+    for (double m : means)
+        mean += m / blocks;
+    for (double m : means)
+        var += (m - mean) * (m - mean) / (blocks - 1);
     return std::sqrt(var / blocks);
 }
 
@@ -247,7 +268,8 @@ void size(bool quick) {
     const double rate = 1e-2, from = 0.5, to = quick ? 0.8 : 2.0;
     for (int n : quick ? std::vector<int>{128, 256} : std::vector<int>{256, 1024, 4096}) {
         const dem::PreparedState st = relaxed(n, 0.80, 21);
-        dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, rate, 2.5e-3), c, {});
+        dem::Simulation sim(st.particles,
+                            dem::LeesEdwardsBox(st.box_length, st.box_length, rate, 2.5e-3), c, {});
         sim.importHistory(st.history);
         sim.setup(false);
         std::vector<double> samples;
@@ -259,12 +281,14 @@ void size(bool quick) {
             if (sample) samples.push_back(sim.observables().total.xy);
         }
         double mean = 0.0;
-        for (double v : samples) mean += v / samples.size();
+        for (double v : samples)
+            mean += v / samples.size();
         const double se = standardError(samples);
         std::printf("%d,%.8g,%.4g,%.4g,%.4g\n", n, mean, se, se / std::fabs(mean), seconds(t0));
     }
-    std::printf("# phi = 0.80, dry, rate %g, window %g <= strain <= %g, sampled every 40 steps, 10 blocks\n\n", rate,
-                from, to);
+    std::printf("# phi = 0.80, dry, rate %g, window %g <= strain <= %g, sampled every 40 steps, 10 "
+                "blocks\n\n",
+                rate, from, to);
 }
 
 } // namespace

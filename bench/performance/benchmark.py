@@ -90,6 +90,27 @@ def tile(src, dst, k):
         f.write("\n".join(out + ["", "Velocities", ""] + vel_out) + "\n")
 
 
+def targets_section(rows, scaling):
+    """How the measured rows stand against the targets of the performance issue."""
+    def find(phi, rate, a, threads):
+        return next((r for r in rows if r["phi"] == phi and r["rate"] == rate and r["a"] == a and r["threads"] == threads), None)
+    lines = ["## Against the targets", ""]
+    one = find(0.80, 1e-4, 0.0, 1)
+    two = find(0.80, 1e-4, 0.0, 2)
+    coh = find(0.80, 1e-4, 1e-3, 1)
+    if one:
+        lines.append(f"- single thread, dry, phi 0.80: {one['ours_loop'] / one['lmp_loop']:.2f} x LAMMPS (target 4, aim 6)")
+    if one and two:
+        lines.append(f"- two threads over one: {two['ours_loop'] / one['ours_loop']:.2f} (target 1.7, aim 1.9); LAMMPS's two "
+                     f"ranks: {two['lmp_loop'] / one['lmp_loop']:.2f}")
+    if one and coh:
+        lines.append(f"- cohesive (a = 1e-3) over dry: {coh['ours_loop'] / one['ours_loop']:.2f} (target >= 0.9)")
+    if len(scaling) > 1:
+        lines.append(f"- cost per particle-step from N = {scaling[0]['N']} to {scaling[-1]['N']}: "
+                     f"{scaling[0]['ns']:.0f} to {scaling[-1]['ns']:.0f} ns (target: flat)")
+    return "\n".join(lines) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build")
@@ -171,7 +192,7 @@ def main():
     with open(args.out, "w") as f:
         f.write(f"""# Performance
 
-Regenerate this page with `bench/performance/run.sh build` (about 10 minutes; `--quick` for a smoke
+Regenerate this page with `bench/performance/run.sh build` (about 5 minutes; `--quick` for a smoke
 run). Machine: {machine}; LAMMPS: {lmp_version}, Debian package, MPI ranks for LAMMPS threads;
 dem-sim: OpenMP threads, Release build, `-march=native`. N = {n}, {steps} steps per run, median of
 {reps} interleaved repetitions, from one relaxed configuration per packing fraction (KE/N < 1e-6)
@@ -191,6 +212,7 @@ compare within a row.
                 "| N | steps | ns per particle-step | peak memory per particle [bytes] |\n|---|---|---|---|\n")
         for s in scaling:
             f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['bytes']:.0f} |\n")
+        f.write("\n" + targets_section(rows, scaling))
     print(f"wrote {args.out}")
 
 

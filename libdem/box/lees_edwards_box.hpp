@@ -1,7 +1,7 @@
 #pragma once
 // Periodic box in x with Lees-Edwards sliding images in y (paper, "Model and numerical method").
-// Units: lengths in d0, times in sqrt(m0/kn). Convention: flow along +x, gradient along +y; the image
-// of a point (x, y) in the cell above is (x + offset, y + Ly) and moves with vx + rate * Ly.
+// Units: lengths in d0, times in sqrt(m0/kn). Convention: flow along +x, gradient along +y; the
+// image of a point (x, y) in the cell above is (x + offset, y + Ly) and moves with vx + rate * Ly.
 #include <cmath>
 #include <cstdint>
 
@@ -40,12 +40,13 @@ public:
     double offset() const { return offset_; }
     /// x-velocity jump across the y boundary, rate * Ly.
     double shearVelocity() const { return rate_ * ly_; }
-    /// Accumulated strain since shear start, kept apart from the wrapped offset (no precision loss).
+    /// Accumulated strain since shear start, kept apart from the wrapped offset (no precision
+    /// loss).
     double strain() const { return strain_; }
     std::int64_t step() const { return step_; }
 
-    /// The offset at `step` follows from the last reference point (shear start or a rate change) and
-    /// the step count alone, so a restarted run computes bit-identical offsets.
+    /// The offset at `step` follows from the last reference point (shear start or a rate change)
+    /// and the step count alone, so a restarted run computes bit-identical offsets.
     void setStep(std::int64_t step) {
         step_ = step;
         const double elapsed = dt_ * static_cast<double>(step - ref_step_);
@@ -98,9 +99,9 @@ public:
         return {dx, dy, image_vx};
     }
 
-    /// Map a particle back into [xlo, xlo + Lx) x [ylo, ylo + Ly). Crossing the y boundary moves it to the image
-    /// cell, so its x shifts by the offset and its vx by the shear velocity. Returns the shift
-    /// applied to (x, y) so that callers can move reference positions with it.
+    /// Map a particle back into [xlo, xlo + Lx) x [ylo, ylo + Ly). Crossing the y boundary moves it
+    /// to the image cell, so its x shifts by the offset and its vx by the shear velocity. Returns
+    /// the shift applied to (x, y) so that callers can move reference positions with it.
     struct Shift {
         double dx;
         double dy;
@@ -124,8 +125,10 @@ public:
             if (y >= yhi) y = std::nextafter(yhi, ylo_);
         }
         const double x_before = x;
-        while (x >= xhi) x -= lx_;
-        while (x < xlo_) x += lx_;
+        while (x >= xhi)
+            x -= lx_;
+        while (x < xlo_)
+            x += lx_;
         if (x >= xhi) x = std::nextafter(xhi, xlo_);
         s.dx += x - x_before;
         return s;

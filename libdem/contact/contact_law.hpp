@@ -18,7 +18,9 @@ namespace dem::contact {
 /// attractive region d_ij < r < r_m. Returned as F_c / r (LAMMPS "ccel" form).
 struct LinearRepulsion {
     double kn;
-    double forceOverR(double radsum, double r, double rinv) const { return kn * (radsum - r) * rinv; }
+    double forceOverR(double radsum, double r, double rinv) const {
+        return kn * (radsum - r) * rinv;
+    }
 };
 
 /// No attraction: the interaction range is the contact distance d_ij.
@@ -81,8 +83,7 @@ struct CoulombFriction {
     /// normal_force_r: the contact's (elastic + dissipative) F_n / r.
     template <bool UpdateHistory>
     void apply(double dx, double dy, double r, double rsqinv, double vt1, double vt2,
-               double normal_force_over_r, double& sx, double& sy, double& fs1,
-               double& fs2) const {
+               double normal_force_over_r, double& sx, double& sy, double& fs1, double& fs2) const {
         if constexpr (UpdateHistory) {
             sx += vt1 * dt;
             sy += vt2 * dt;

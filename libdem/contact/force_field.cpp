@@ -34,14 +34,13 @@ template <class Cohesion, class Damping, class Friction, bool Sample, bool Updat
 void runKernel(const ForceField& ff, Particles& p, const LeesEdwardsBox& box, NeighborList& list,
                ParticleVirials* sample) {
     const ContactParameters& c = ff.parameters();
-    const ContactLaw<Cohesion, Damping, Friction> law{LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c),
-                                                      makeDamping<Damping>(c),
-                                                      makeFriction<Friction>(c, ff.dt())};
+    const ContactLaw<Cohesion, Damping, Friction> law{
+        LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c), makeDamping<Damping>(c),
+        makeFriction<Friction>(c, ff.dt())};
     computePairForces<Cohesion, Damping, Friction, Sample, Update>(law, p, box, list, sample);
 }
 
-template <class Cohesion, class Damping, class Friction>
-void fill(ForceField::Kernel (&k)[2][2]) {
+template <class Cohesion, class Damping, class Friction> void fill(ForceField::Kernel (&k)[2][2]) {
     k[0][0] = &runKernel<Cohesion, Damping, Friction, false, false>;
     k[0][1] = &runKernel<Cohesion, Damping, Friction, false, true>;
     k[1][0] = &runKernel<Cohesion, Damping, Friction, true, false>;
@@ -82,7 +81,8 @@ ForceField::ForceField(const ContactParameters& c, double dt) : params_(c), dt_(
     if (c.gamma_n < 0.0)
         throw std::invalid_argument("gamma-n = " + std::to_string(c.gamma_n) + " must be >= 0");
     if (c.attraction < 0.0)
-        throw std::invalid_argument("attraction = " + std::to_string(c.attraction) + " must be >= 0");
+        throw std::invalid_argument("attraction = " + std::to_string(c.attraction) +
+                                    " must be >= 0");
     if (c.attraction > 0.5)
         throw std::invalid_argument("attraction = " + std::to_string(c.attraction) +
                                     " exceeds 0.5: the model is a short-range attraction");

@@ -16,8 +16,7 @@
 
 namespace dem::contact {
 
-template <class Cohesion, class Damping, class Friction>
-struct ContactLaw {
+template <class Cohesion, class Damping, class Friction> struct ContactLaw {
     LinearRepulsion normal;
     Cohesion cohesion;
     Damping damping;
@@ -26,8 +25,7 @@ struct ContactLaw {
 
 template <class Cohesion, class Damping, class Friction, bool Sample, bool UpdateHistory>
 void computePairForces(const ContactLaw<Cohesion, Damping, Friction>& law, Particles& p,
-                       const LeesEdwardsBox& box, NeighborList& list,
-                       ParticleVirials* sample) {
+                       const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample) {
     const std::size_t n = p.size();
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
@@ -73,7 +71,8 @@ void computePairForces(const ContactLaw<Cohesion, Damping, Friction>& law, Parti
                         const double ccel = law.cohesion.shellForce(radsum, r) / r;
                         fxi += dx * ccel;
                         fyi += dy * ccel;
-                        if constexpr (Sample) acc.add(VirialPart::Attractive, dx, dy, dx * ccel, dy * ccel);
+                        if constexpr (Sample)
+                            acc.add(VirialPart::Attractive, dx, dy, dx * ccel, dy * ccel);
                     }
                 }
                 continue;
@@ -116,7 +115,8 @@ void computePairForces(const ContactLaw<Cohesion, Damping, Friction>& law, Parti
                 acc.add(VirialPart::Repulsive, dx, dy, dx * elastic, dy * elastic);
                 if constexpr (Damping::enabled)
                     acc.add(VirialPart::Dissipative, dx, dy, -(dx * damp), -(dy * damp));
-                if constexpr (Friction::hasHistory) acc.add(VirialPart::Tangential, dx, dy, fs1, fs2);
+                if constexpr (Friction::hasHistory)
+                    acc.add(VirialPart::Tangential, dx, dy, fs1, fs2);
                 ++acc.contacts;
             }
         }

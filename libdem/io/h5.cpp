@@ -51,19 +51,36 @@ Handle stringType(std::size_t length) {
 void Handle::close() {
     if (id_ < 0) return;
     switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
+    case H5I_FILE:
+        H5Fclose(id_);
+        break;
+    case H5I_GROUP:
+        H5Gclose(id_);
+        break;
+    case H5I_DATASET:
+        H5Dclose(id_);
+        break;
+    case H5I_DATASPACE:
+        H5Sclose(id_);
+        break;
+    case H5I_DATATYPE:
+        H5Tclose(id_);
+        break;
+    case H5I_ATTR:
+        H5Aclose(id_);
+        break;
+    case H5I_GENPROP_LST:
+        H5Pclose(id_);
+        break;
+    default:
+        break;
     }
     id_ = H5I_INVALID_HID;
 }
 
-void quietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void quietErrors() {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 Handle createFile(const std::string& path) {
     quietErrors();
@@ -111,7 +128,8 @@ bool exists(hid_t loc, const std::string& path) {
 }
 
 Handle openGroup(hid_t loc, const std::string& path) {
-    return Handle(check(H5Gopen2(loc, path.c_str(), H5P_DEFAULT), loc, "missing group '" + path + "'"));
+    return Handle(
+        check(H5Gopen2(loc, path.c_str(), H5P_DEFAULT), loc, "missing group '" + path + "'"));
 }
 
 Handle createGroup(hid_t loc, const std::string& path) {
@@ -122,10 +140,12 @@ Handle createGroup(hid_t loc, const std::string& path) {
 }
 
 Handle openDataset(hid_t loc, const std::string& path) {
-    return Handle(check(H5Dopen2(loc, path.c_str(), H5P_DEFAULT), loc, "missing dataset '" + path + "'"));
+    return Handle(
+        check(H5Dopen2(loc, path.c_str(), H5P_DEFAULT), loc, "missing dataset '" + path + "'"));
 }
 
-static void writeAttr(hid_t obj, const std::string& name, hid_t type, hid_t space, const void* data) {
+static void writeAttr(hid_t obj, const std::string& name, hid_t type, hid_t space,
+                      const void* data) {
     if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
     Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), obj,
                    "cannot create attribute '" + name + "'"));
@@ -156,19 +176,24 @@ void writeAttribute(hid_t obj, const std::string& name, const std::vector<int>& 
 
 void writeAttribute(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
     std::size_t width = 1;
-    for (const auto& v : values) width = std::max(width, v.size() + 1);
+    for (const auto& v : values)
+        width = std::max(width, v.size() + 1);
     std::string buffer(width * values.size(), '\0');
-    for (std::size_t i = 0; i < values.size(); ++i) buffer.replace(i * width, values[i].size(), values[i]);
+    for (std::size_t i = 0; i < values.size(); ++i)
+        buffer.replace(i * width, values[i].size(), values[i]);
     Handle t = stringType(width);
     hsize_t n = values.size();
     Handle s(H5Screate_simple(1, &n, nullptr));
     writeAttr(obj, name, t.id(), s.id(), buffer.data());
 }
 
-bool hasAttribute(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
+bool hasAttribute(hid_t obj, const std::string& name) {
+    return H5Aexists(obj, name.c_str()) > 0;
+}
 
 static Handle openAttr(hid_t obj, const std::string& name) {
-    return Handle(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), obj, "missing attribute '" + name + "'"));
+    return Handle(
+        check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), obj, "missing attribute '" + name + "'"));
 }
 
 H5T_class_t attributeClass(hid_t obj, const std::string& name) {
@@ -201,14 +226,16 @@ std::string readStringAttribute(hid_t obj, const std::string& name) {
 double readDoubleAttribute(hid_t obj, const std::string& name) {
     Handle a = openAttr(obj, name);
     double v = 0.0;
-    checkStatus(H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v), obj, "cannot read attribute '" + name + "' as a number");
+    checkStatus(H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v), obj,
+                "cannot read attribute '" + name + "' as a number");
     return v;
 }
 
 std::int64_t readIntAttribute(hid_t obj, const std::string& name) {
     Handle a = openAttr(obj, name);
     std::int64_t v = 0;
-    checkStatus(H5Aread(a.id(), H5T_NATIVE_INT64, &v), obj, "cannot read attribute '" + name + "' as an integer");
+    checkStatus(H5Aread(a.id(), H5T_NATIVE_INT64, &v), obj,
+                "cannot read attribute '" + name + "' as an integer");
     return v;
 }
 
@@ -218,7 +245,8 @@ std::vector<int> readIntVectorAttribute(hid_t obj, const std::string& name) {
     hssize_t n = H5Sget_simple_extent_npoints(s.id());
     if (n <= 0 || n > 64) fail(obj, "attribute '" + name + "' has an unexpected size");
     std::vector<int> v(static_cast<std::size_t>(n));
-    checkStatus(H5Aread(a.id(), H5T_NATIVE_INT, v.data()), obj, "cannot read attribute '" + name + "'");
+    checkStatus(H5Aread(a.id(), H5T_NATIVE_INT, v.data()), obj,
+                "cannot read attribute '" + name + "'");
     return v;
 }
 
@@ -227,9 +255,11 @@ std::vector<std::string> attributeNames(hid_t obj) {
     checkStatus(H5Oget_info2(obj, &info, H5O_INFO_NUM_ATTRS), obj, "cannot list attributes");
     std::vector<std::string> names;
     for (hsize_t k = 0; k < info.num_attrs; ++k) {
-        ssize_t len = H5Aget_name_by_idx(obj, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+        ssize_t len =
+            H5Aget_name_by_idx(obj, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
         std::string s(static_cast<std::size_t>(len) + 1, '\0');
-        H5Aget_name_by_idx(obj, ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size(), H5P_DEFAULT);
+        H5Aget_name_by_idx(obj, ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size(),
+                           H5P_DEFAULT);
         s.resize(static_cast<std::size_t>(len));
         names.push_back(s);
     }
@@ -241,7 +271,8 @@ static void writeFixed(hid_t loc, const std::string& name, hid_t type, const voi
     Handle s(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
     // One checksummed chunk: static particle data is as corruption-proof as the time series.
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-    const bool empty = std::accumulate(dims.begin(), dims.end(), hsize_t{1}, std::multiplies<>()) == 0;
+    const bool empty =
+        std::accumulate(dims.begin(), dims.end(), hsize_t{1}, std::multiplies<>()) == 0;
     if (!empty) {
         H5Pset_chunk(dcpl.id(), static_cast<int>(dims.size()), dims.data());
         H5Pset_fletcher32(dcpl.id());
@@ -267,8 +298,9 @@ void writeDataset(hid_t loc, const std::string& name, const std::vector<int>& da
 void writeStringDataset(hid_t loc, const std::string& name, const std::string& text) {
     Handle t = stringType(text.size() + 1);
     Handle s(H5Screate(H5S_SCALAR));
-    Handle d(check(H5Dcreate2(loc, name.c_str(), t.id(), s.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                   loc, "cannot create dataset '" + name + "'"));
+    Handle d(
+        check(H5Dcreate2(loc, name.c_str(), t.id(), s.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              loc, "cannot create dataset '" + name + "'"));
     checkStatus(H5Dwrite(d.id(), t.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), loc,
                 "cannot write dataset '" + name + "'");
 }
@@ -290,9 +322,9 @@ Series Series::create(hid_t loc, const std::string& name, hid_t mem_type,
     // Checksummed chunks: a corrupted file reads as an error, never as silently wrong numbers.
     if (checksum) H5Pset_fletcher32(dcpl.id());
     setCorruptionFill(dcpl.id(), mem_type);
-    s.dataset_ = Handle(check(H5Dcreate2(loc, name.c_str(), mem_type, space.id(), H5P_DEFAULT, dcpl.id(),
-                                         H5P_DEFAULT),
-                              loc, "cannot create dataset '" + name + "'"));
+    s.dataset_ = Handle(check(
+        H5Dcreate2(loc, name.c_str(), mem_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+        loc, "cannot create dataset '" + name + "'"));
     return s;
 }
 
@@ -316,8 +348,9 @@ Series Series::createStrings(hid_t loc, const std::string& name, std::size_t wid
     H5Pset_deflate(dcpl.id(), 4);
     H5Pset_fletcher32(dcpl.id());
     Series s;
-    s.dataset_ = Handle(check(H5Dcreate2(loc, name.c_str(), t.id(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
-                              loc, "cannot create dataset '" + name + "'"));
+    s.dataset_ = Handle(check(
+        H5Dcreate2(loc, name.c_str(), t.id(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT), loc,
+        "cannot create dataset '" + name + "'"));
     s.mem_type_ = t.id();
     s.owned_type_ = std::move(t);
     s.string_width_ = width;
@@ -345,7 +378,9 @@ void Series::appendString(const std::string& text) {
     append(row.data());
 }
 
-void Series::append(const void* row) { appendRows(row, 1); }
+void Series::append(const void* row) {
+    appendRows(row, 1);
+}
 
 void Series::appendRows(const void* data, hsize_t rows) {
     if (rows == 0) return;
@@ -358,7 +393,8 @@ void Series::appendRows(const void* data, hsize_t rows) {
     const hid_t d = dataset_.id();
     checkStatus(H5Dset_extent(d, dims.data()), d, "cannot extend dataset");
     Handle file_space(H5Dget_space(d));
-    H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                        nullptr);
     Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
     checkStatus(H5Dwrite(d, mem_type_, mem_space.id(), file_space.id(), H5P_DEFAULT, data), d,
                 "cannot append to dataset (disk full?)");
@@ -374,8 +410,7 @@ std::vector<hsize_t> dimensions(hid_t dataset) {
     return dims;
 }
 
-template <class T>
-static std::vector<T> readAll(hid_t loc, const std::string& path, hid_t type) {
+template <class T> static std::vector<T> readAll(hid_t loc, const std::string& path, hid_t type) {
     Handle d = openDataset(loc, path);
     Handle s(H5Dget_space(d.id()));
     hssize_t n = H5Sget_simple_extent_npoints(s.id());
@@ -406,16 +441,19 @@ std::string readStringDataset(hid_t loc, const std::string& path) {
 }
 
 template <class T>
-static std::vector<T> readRows(hid_t loc, const std::string& path, hsize_t first, hsize_t rows, hid_t type) {
+static std::vector<T> readRows(hid_t loc, const std::string& path, hsize_t first, hsize_t rows,
+                               hid_t type) {
     Handle d = openDataset(loc, path);
     std::vector<hsize_t> dims = dimensions(d.id());
     if (dims.empty() || first + rows > dims[0])
-        fail(loc, "dataset '" + path + "' has no rows " + std::to_string(first) + ".." + std::to_string(first + rows));
+        fail(loc, "dataset '" + path + "' has no rows " + std::to_string(first) + ".." +
+                      std::to_string(first + rows));
     std::vector<hsize_t> start(dims.size(), 0), count = dims;
     start[0] = first;
     count[0] = rows;
     std::size_t n = rows;
-    for (std::size_t k = 1; k < dims.size(); ++k) n *= dims[k];
+    for (std::size_t k = 1; k < dims.size(); ++k)
+        n *= dims[k];
     std::vector<T> v(n);
     if (n == 0) return v;
     Handle fs(H5Dget_space(d.id()));
@@ -426,17 +464,20 @@ static std::vector<T> readRows(hid_t loc, const std::string& path, hsize_t first
     return v;
 }
 
-std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count) {
+std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t first,
+                                   hsize_t count) {
     return readRows<double>(loc, path, first, count, H5T_NATIVE_DOUBLE);
 }
-std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count) {
+std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first,
+                                      hsize_t count) {
     return readRows<std::int64_t>(loc, path, first, count, H5T_NATIVE_INT64);
 }
 
 std::vector<std::string> readStrings(hid_t loc, const std::string& path) {
     Handle d = openDataset(loc, path);
     Handle t(H5Dget_type(d.id()));
-    if (H5Tget_class(t.id()) != H5T_STRING) fail(loc, "dataset '" + path + "' is not a string series");
+    if (H5Tget_class(t.id()) != H5T_STRING)
+        fail(loc, "dataset '" + path + "' is not a string series");
     std::vector<hsize_t> dims = dimensions(d.id());
     if (dims.size() != 1) fail(loc, "dataset '" + path + "' is not 1-D");
     std::vector<std::string> out;
@@ -457,7 +498,8 @@ std::vector<std::string> readStrings(hid_t loc, const std::string& path) {
         std::string buffer(width * dims[0], '\0');
         checkStatus(H5Dread(d.id(), t.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), loc,
                     "cannot read strings of '" + path + "'");
-        for (hsize_t k = 0; k < dims[0]; ++k) out.emplace_back(buffer.c_str() + k * width);
+        for (hsize_t k = 0; k < dims[0]; ++k)
+            out.emplace_back(buffer.c_str() + k * width);
     }
     return out;
 }
@@ -474,7 +516,8 @@ std::vector<double> readDoubleRow(hid_t loc, const std::string& path, hsize_t ro
     H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
     Handle ms(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
     std::size_t n = 1;
-    for (std::size_t k = 1; k < dims.size(); ++k) n *= dims[k];
+    for (std::size_t k = 1; k < dims.size(); ++k)
+        n *= dims[k];
     std::vector<double> v(n);
     checkStatus(H5Dread(d.id(), H5T_NATIVE_DOUBLE, ms.id(), fs.id(), H5P_DEFAULT, v.data()), loc,
                 "cannot read row " + std::to_string(row) + " of '" + path + "'");

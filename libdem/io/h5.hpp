@@ -44,7 +44,7 @@ private:
 /// Silence the library's error stack printing once per process.
 void quietErrors();
 
-Handle createFile(const std::string& path);  ///< fails if the file exists
+Handle createFile(const std::string& path); ///< fails if the file exists
 Handle openFile(const std::string& path, bool writable);
 std::string fileName(hid_t loc);
 
@@ -81,7 +81,8 @@ class Series {
 public:
     Series() = default;
     static Series create(hid_t loc, const std::string& name, hid_t mem_type,
-                         const std::vector<hsize_t>& tail, hsize_t chunk_rows, bool checksum = true);
+                         const std::vector<hsize_t>& tail, hsize_t chunk_rows,
+                         bool checksum = true);
     static Series open(hid_t loc, const std::string& name, hid_t mem_type);
     /// A 1-D series of fixed-width UTF-8 strings (NUL-terminated, at most width - 1 bytes each),
     /// compressed and checksummed like every other series. (Variable-length strings cannot carry
@@ -113,8 +114,10 @@ std::string readStringDataset(hid_t loc, const std::string& path);
 /// One leading-dimension row of a double dataset (shape [rows, ...]).
 std::vector<double> readDoubleRow(hid_t loc, const std::string& path, hsize_t row);
 /// Rows [first, first + count) of a dataset, as doubles or int64.
-std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count);
-std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first, hsize_t count);
+std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t first,
+                                   hsize_t count);
+std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first,
+                                      hsize_t count);
 /// Every element of a 1-D string dataset (fixed or variable length).
 std::vector<std::string> readStrings(hid_t loc, const std::string& path);
 

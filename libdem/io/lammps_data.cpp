@@ -25,7 +25,8 @@ std::string trim(const std::string& s) {
 std::vector<std::string> words(const std::string& s) {
     std::istringstream in(s);
     std::vector<std::string> w;
-    for (std::string t; in >> t;) w.push_back(t);
+    for (std::string t; in >> t;)
+        w.push_back(t);
     return w;
 }
 
@@ -90,11 +91,13 @@ LammpsData readLammpsData(const std::string& path) {
         if (is_keyword) {
             section = w[0];
             if (section != "Atoms" && section != "Velocities")
-                ps.fail("section '" + section + "' is not supported (atom_style sphere: Atoms, Velocities)");
+                ps.fail("section '" + section +
+                        "' is not supported (atom_style sphere: Atoms, Velocities)");
             if (section == "Atoms") {
                 const auto hash = line.find('#');
                 if (hash != std::string::npos && trim(line.substr(hash + 1)) != "sphere")
-                    ps.fail("Atoms section is '" + trim(line.substr(hash + 1)) + "', need atom_style sphere");
+                    ps.fail("Atoms section is '" + trim(line.substr(hash + 1)) +
+                            "', need atom_style sphere");
             }
             if (n_atoms < 0) ps.fail("section '" + section + "' before the 'atoms' count");
             continue;
@@ -119,38 +122,60 @@ LammpsData readLammpsData(const std::string& path) {
                 d.zhi = ps.number(w[1]);
             } else if (w.size() == 6 && w[3] == "xy" && w[4] == "xz" && w[5] == "yz") {
                 d.xy = ps.number(w[0]);
-                if (ps.number(w[1]) != 0.0 || ps.number(w[2]) != 0.0) ps.fail("xz and yz tilts must be 0 in 2D");
-            } else if (w.size() >= 2 && (w.back() == "types" || w.back() == "bonds" || w.back() == "angles")) {
-                if (w.back() != "types" && ps.integer(w[0]) != 0) ps.fail("bonds and angles are not supported");
+                if (ps.number(w[1]) != 0.0 || ps.number(w[2]) != 0.0)
+                    ps.fail("xz and yz tilts must be 0 in 2D");
+            } else if (w.size() >= 2 &&
+                       (w.back() == "types" || w.back() == "bonds" || w.back() == "angles")) {
+                if (w.back() != "types" && ps.integer(w[0]) != 0)
+                    ps.fail("bonds and angles are not supported");
             } else {
                 ps.fail("unrecognised header line '" + body + "'");
             }
             continue;
         }
         if (section == "Atoms") {
-            if (w.size() != 7 && w.size() != 10) ps.fail("Atoms row needs 7 or 10 columns (id type diameter density x y z [ix iy iz]), found " + std::to_string(w.size()));
-            AtomRow a{ps.integer(w[0]), static_cast<int>(ps.integer(w[1])), ps.number(w[2]), ps.number(w[3]),
-                      ps.number(w[4]), ps.number(w[5])};
+            if (w.size() != 7 && w.size() != 10)
+                ps.fail("Atoms row needs 7 or 10 columns (id type diameter density x y z [ix iy "
+                        "iz]), found " +
+                        std::to_string(w.size()));
+            AtomRow a{ps.integer(w[0]), static_cast<int>(ps.integer(w[1])),
+                      ps.number(w[2]),  ps.number(w[3]),
+                      ps.number(w[4]),  ps.number(w[5])};
             if (!(a.diameter > 0.0)) ps.fail("atom " + w[0] + ": diameter must be > 0");
             if (!(a.density > 0.0)) ps.fail("atom " + w[0] + ": density must be > 0");
             atoms.push_back(a);
         } else {
-            if (w.size() != 7) ps.fail("Velocities row needs 7 columns (id vx vy vz wx wy wz), found " + std::to_string(w.size()));
+            if (w.size() != 7)
+                ps.fail("Velocities row needs 7 columns (id vx vy vz wx wy wz), found " +
+                        std::to_string(w.size()));
             const std::int64_t id = ps.integer(w[0]);
-            if (!velocities.emplace(id, std::array<double, 3>{ps.number(w[1]), ps.number(w[2]), ps.number(w[6])}).second)
+            if (!velocities
+                     .emplace(id, std::array<double, 3>{ps.number(w[1]), ps.number(w[2]),
+                                                        ps.number(w[6])})
+                     .second)
                 ps.fail("atom " + w[0] + " has two Velocities rows");
         }
     }
-    if (n_atoms < 0) throw std::runtime_error(path + ": no 'atoms' count in the header (not a LAMMPS data file?)");
-    if (!have_x || !have_y) throw std::runtime_error(path + ": box bounds 'xlo xhi' and 'ylo yhi' are required");
-    if (!(d.xhi > d.xlo) || !(d.yhi > d.ylo)) throw std::runtime_error(path + ": box has non-positive extent");
+    if (n_atoms < 0)
+        throw std::runtime_error(path +
+                                 ": no 'atoms' count in the header (not a LAMMPS data file?)");
+    if (!have_x || !have_y)
+        throw std::runtime_error(path + ": box bounds 'xlo xhi' and 'ylo yhi' are required");
+    if (!(d.xhi > d.xlo) || !(d.yhi > d.ylo))
+        throw std::runtime_error(path + ": box has non-positive extent");
     if (static_cast<std::int64_t>(atoms.size()) != n_atoms)
-        throw std::runtime_error(path + ": header says " + std::to_string(n_atoms) + " atoms, Atoms section has " + std::to_string(atoms.size()));
+        throw std::runtime_error(path + ": header says " + std::to_string(n_atoms) +
+                                 " atoms, Atoms section has " + std::to_string(atoms.size()));
     if (!velocities.empty() && static_cast<std::int64_t>(velocities.size()) != n_atoms)
-        throw std::runtime_error(path + ": Velocities section has " + std::to_string(velocities.size()) + " rows for " + std::to_string(n_atoms) + " atoms");
-    std::sort(atoms.begin(), atoms.end(), [](const AtomRow& a, const AtomRow& b) { return a.id < b.id; });
+        throw std::runtime_error(path + ": Velocities section has " +
+                                 std::to_string(velocities.size()) + " rows for " +
+                                 std::to_string(n_atoms) + " atoms");
+    std::sort(atoms.begin(), atoms.end(),
+              [](const AtomRow& a, const AtomRow& b) { return a.id < b.id; });
     for (std::size_t k = 1; k < atoms.size(); ++k)
-        if (atoms[k].id == atoms[k - 1].id) throw std::runtime_error(path + ": atom id " + std::to_string(atoms[k].id) + " appears twice");
+        if (atoms[k].id == atoms[k - 1].id)
+            throw std::runtime_error(path + ": atom id " + std::to_string(atoms[k].id) +
+                                     " appears twice");
     d.has_velocities = !velocities.empty();
     Particles& p = d.particles;
     p.resize(atoms.size());
@@ -164,7 +189,9 @@ LammpsData readLammpsData(const std::string& path) {
         p.y[k] = a.y;
         if (d.has_velocities) {
             auto it = velocities.find(a.id);
-            if (it == velocities.end()) throw std::runtime_error(path + ": atom " + std::to_string(a.id) + " has no Velocities row");
+            if (it == velocities.end())
+                throw std::runtime_error(path + ": atom " + std::to_string(a.id) +
+                                         " has no Velocities row");
             p.vx[k] = it->second[0];
             p.vy[k] = it->second[1];
             p.omega[k] = it->second[2];
@@ -179,9 +206,11 @@ void writeLammpsData(std::ostream& out, const Particles& p, double xlo, double y
     if (tilt >= 0.5 * lx) tilt -= lx;
     std::vector<std::size_t> order(p.size());
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
     int types = 1;
-    for (int t : p.type) types = std::max(types, t);
+    for (int t : p.type)
+        types = std::max(types, t);
     out.precision(std::numeric_limits<double>::max_digits10);
     out << title << "\n\n"
         << p.size() << " atoms\n"
@@ -193,7 +222,8 @@ void writeLammpsData(std::ostream& out, const Particles& p, double xlo, double y
         << "Atoms # sphere\n\n";
     for (std::size_t i : order)
         out << p.id[i] << " " << p.type[i] << " " << 2.0 * p.radius[i] << " "
-            << lammpsDensity(p.mass[i], p.radius[i]) << " " << p.x[i] << " " << p.y[i] << " 0 0 0 0\n";
+            << lammpsDensity(p.mass[i], p.radius[i]) << " " << p.x[i] << " " << p.y[i]
+            << " 0 0 0 0\n";
     out << "\nVelocities\n\n";
     for (std::size_t i : order)
         out << p.id[i] << " " << p.vx[i] << " " << p.vy[i] << " 0 0 0 " << p.omega[i] << "\n";

@@ -51,15 +51,38 @@ std::string parentDirectory(const std::string& path) {
 void validateParticles(const Particles& p, const std::string& path, const std::string& where) {
     for (std::size_t i = 0; i < p.size(); ++i) {
         auto bad = [&](const std::string& what) {
-            throw h5::H5Error(path + ": " + where + ": particle " + std::to_string(i) + " (id " + std::to_string(p.id[i]) +
-                              ") has " + what + " (damaged file?)");
+            throw h5::H5Error(path + ": " + where + ": particle " + std::to_string(i) + " (id " +
+                              std::to_string(p.id[i]) + ") has " + what + " (damaged file?)");
         };
         if (p.id[i] < 1 || (i > 0 && p.id[i] <= p.id[i - 1])) bad("an id out of order or below 1");
         if (!(p.radius[i] > 0.0) || !std::isfinite(p.radius[i])) bad("a non-positive diameter");
         if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i])) bad("a non-positive mass");
-        if (!std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i] + p.fx[i] + p.fy[i] + p.torque[i]))
+        if (!std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i] + p.fx[i] + p.fy[i] +
+                           p.torque[i]))
             bad("a non-finite position, velocity, spin, force or torque");
     }
+}
+
+/// The time-independent particle data (id, species, diameter, mass), sized for a frame or
+/// checkpoint.
+Particles readStaticParticles(hid_t f, const std::string& path) {
+    const std::string g = kParticleGroup;
+    const std::vector<std::int64_t> ids = h5::readInts(f, g + "/id");
+    const std::vector<std::int64_t> species = h5::readInts(f, g + "/species");
+    const std::vector<double> diameter = h5::readDoubles(f, g + "/diameter");
+    const std::vector<double> mass = h5::readDoubles(f, g + "/mass");
+    const std::size_t n = ids.size();
+    if (species.size() != n || diameter.size() != n || mass.size() != n)
+        throw h5::H5Error(path + ": id, species, diameter and mass have different lengths");
+    Particles p;
+    p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        p.id[i] = ids[i];
+        p.type[i] = static_cast<int>(species[i]);
+        p.radius[i] = 0.5 * diameter[i];
+        p.mass[i] = mass[i];
+    }
+    return p;
 }
 
 } // namespace
@@ -68,11 +91,21 @@ std::string jsonEscape(const std::string& s) {
     std::string out;
     for (char c : s) {
         switch (c) {
-        case '"': out += "\\\""; break;
-        case '\\': out += "\\\\"; break;
-        case '\n': out += "\\n"; break;
-        case '\t': out += "\\t"; break;
-        case '\r': out += "\\r"; break;
+        case '"':
+            out += "\\\"";
+            break;
+        case '\\':
+            out += "\\\\";
+            break;
+        case '\n':
+            out += "\\n";
+            break;
+        case '\t':
+            out += "\\t";
+            break;
+        case '\r':
+            out += "\\r";
+            break;
         default:
             if (static_cast<unsigned char>(c) < 0x20) {
                 char buf[8];
@@ -95,12 +128,15 @@ std::string utcNow() {
     return buf;
 }
 
-RunFileWriter::RunFileWriter(std::string path, h5::Handle file) : path_(std::move(path)), file_(std::move(file)) {}
+RunFileWriter::RunFileWriter(std::string path, h5::Handle file)
+    : path_(std::move(path)), file_(std::move(file)) {}
 
 RunFileWriter::RunFileWriter(RunFileWriter&& o) noexcept
     : path_(std::move(o.path_)), file_(std::move(o.file_)), n_(o.n_),
-      frame_series_(std::move(o.frame_series_)), observable_series_(std::move(o.observable_series_)),
-      checkpoint_series_(std::move(o.checkpoint_series_)), event_series_(std::move(o.event_series_)) {}
+      frame_series_(std::move(o.frame_series_)),
+      observable_series_(std::move(o.observable_series_)),
+      checkpoint_series_(std::move(o.checkpoint_series_)),
+      event_series_(std::move(o.event_series_)) {}
 
 RunFileWriter::~RunFileWriter() {
     if (path_.empty()) return; // moved from
@@ -124,7 +160,8 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
         h5::Handle h5md = h5::createGroup(f, "h5md");
         h5::writeAttribute(h5md.id(), "version", std::vector<int>{1, 1});
         h5::Handle author = h5::createGroup(h5md.id(), "author");
-        h5::writeAttribute(author.id(), "name", meta.author.empty() ? std::string("unknown") : meta.author);
+        h5::writeAttribute(author.id(), "name",
+                           meta.author.empty() ? std::string("unknown") : meta.author);
         h5::Handle creator = h5::createGroup(h5md.id(), "creator");
         h5::writeAttribute(creator.id(), "name", std::string("dem2d"));
         h5::writeAttribute(creator.id(), "version", meta.creator_version);
@@ -136,7 +173,8 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     }
     {
         h5::Handle pg = h5::createGroup(f, "parameters");
-        for (const NamedParameter& p : physicsParameters(params)) writeParameter(pg.id(), p);
+        for (const NamedParameter& p : physicsParameters(params))
+            writeParameter(pg.id(), p);
         h5::writeAttribute(pg.id(), "threads", static_cast<std::int64_t>(params.threads));
         h5::writeAttribute(pg.id(), "target-steps", params.targetSteps());
         h5::writeAttribute(pg.id(), "kernel", sim.forceField().kernelName());
@@ -147,11 +185,13 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     h5::writeDataset(all.id(), "id", p.id);
     h5::writeDataset(all.id(), "species", p.type);
     std::vector<double> diameter(n_);
-    for (std::size_t i = 0; i < n_; ++i) diameter[i] = 2.0 * p.radius[i];
+    for (std::size_t i = 0; i < n_; ++i)
+        diameter[i] = 2.0 * p.radius[i];
     h5::writeDataset(all.id(), "diameter", diameter, {n_});
     h5::writeDataset(all.id(), "mass", p.mass, {n_});
     const hsize_t n = n_;
-    auto createValue = [&](const std::string& group, const std::vector<hsize_t>& tail, hsize_t chunk, bool own_clock) {
+    auto createValue = [&](const std::string& group, const std::vector<hsize_t>& tail,
+                           hsize_t chunk, bool own_clock) {
         h5::Handle g = h5::createGroup(f, group);
         if (own_clock) {
             h5::Series::create(g.id(), "step", H5T_NATIVE_INT64, {}, 1024);
@@ -167,12 +207,14 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     for (const FrameElement& e : kParticleElements) {
         std::vector<hsize_t> tail{n};
         if (e.width > 1) tail.push_back(static_cast<hsize_t>(e.width));
-        createValue(std::string(kParticleGroup) + "/" + e.name, tail, 1, std::string(e.name) == "position");
+        createValue(std::string(kParticleGroup) + "/" + e.name, tail, 1,
+                    std::string(e.name) == "position");
     }
     {
         h5::Handle box = h5::createGroup(all.id(), "box");
         h5::writeAttribute(box.id(), "dimension", static_cast<std::int64_t>(3));
-        h5::writeAttribute(box.id(), "boundary", std::vector<std::string>{"periodic", "periodic", "none"});
+        h5::writeAttribute(box.id(), "boundary",
+                           std::vector<std::string>{"periodic", "periodic", "none"});
         h5::writeAttribute(box.id(), "origin_x", sim.box().xlo());
         h5::writeAttribute(box.id(), "origin_y", sim.box().ylo());
         h5::Handle le = h5::createGroup(box.id(), "lees_edwards");
@@ -182,15 +224,21 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     createValue(std::string(kParticleGroup) + "/box/edges", {3, 3}, 64, false);
     createValue(std::string(kParticleGroup) + "/box/lees_edwards/offset", {}, 64, false);
     createValue(std::string(kParticleGroup) + "/box/lees_edwards/shear_velocity", {}, 64, false);
-    for (const std::string& name : observableNames()) createValue("/observables/" + name, {}, 1024, true);
+    for (const std::string& name : observableNames())
+        createValue("/observables/" + name, {}, 1024, true);
 
     h5::Handle cp = h5::createGroup(f, "checkpoints");
-    h5::writeAttribute(cp.id(), "integrator_phase",
-                       std::string("after the second half-kick: x, v, omega at t_n; f, tau of x_n with v_(n-1/2)"));
-    h5::writeAttribute(cp.id(), "random_state",
-                       std::string("none: the shear run draws no random numbers (placement used /parameters@seed)"));
+    h5::writeAttribute(
+        cp.id(), "integrator_phase",
+        std::string(
+            "after the second half-kick: x, v, omega at t_n; f, tau of x_n with v_(n-1/2)"));
+    h5::writeAttribute(
+        cp.id(), "random_state",
+        std::string(
+            "none: the shear run draws no random numbers (placement used /parameters@seed)"));
     h5::Series::create(cp.id(), "step", H5T_NATIVE_INT64, {}, 64);
-    for (const char* name : kCheckpointDoubles) h5::Series::create(cp.id(), name, H5T_NATIVE_DOUBLE, {}, 64);
+    for (const char* name : kCheckpointDoubles)
+        h5::Series::create(cp.id(), name, H5T_NATIVE_DOUBLE, {}, 64);
     h5::Series::create(cp.id(), "box", H5T_NATIVE_DOUBLE, {kBoxColumns}, 64);
     h5::Series::create(cp.id(), "box_reference_step", H5T_NATIVE_INT64, {}, 64);
     h5::Series::create(cp.id(), "state", H5T_NATIVE_DOUBLE, {n, kStateColumns}, 1);
@@ -217,7 +265,8 @@ void RunFileWriter::openSeries() {
     observable_series_.clear();
     checkpoint_series_.clear();
     event_series_.clear();
-    n_ = static_cast<std::size_t>(h5::dimensions(h5::openDataset(f, std::string(kParticleGroup) + "/id").id()).at(0));
+    n_ = static_cast<std::size_t>(
+        h5::dimensions(h5::openDataset(f, std::string(kParticleGroup) + "/id").id()).at(0));
     auto open = [&](const std::string& group, bool own_clock) {
         TimeSeries t;
         if (own_clock) {
@@ -228,20 +277,26 @@ void RunFileWriter::openSeries() {
         return t;
     };
     for (const FrameElement& e : kParticleElements)
-        frame_series_[e.name] = open(std::string(kParticleGroup) + "/" + e.name, std::string(e.name) == "position");
-    for (const char* name : kBoxElements) frame_series_[name] = open(std::string(kParticleGroup) + "/" + name, false);
-    for (const std::string& name : observableNames()) observable_series_.push_back(open("/observables/" + name, true));
+        frame_series_[e.name] =
+            open(std::string(kParticleGroup) + "/" + e.name, std::string(e.name) == "position");
+    for (const char* name : kBoxElements)
+        frame_series_[name] = open(std::string(kParticleGroup) + "/" + name, false);
+    for (const std::string& name : observableNames())
+        observable_series_.push_back(open("/observables/" + name, true));
     const std::string cp = "/checkpoints/";
     checkpoint_series_["step"] = h5::Series::open(f, cp + "step", H5T_NATIVE_INT64);
-    for (const char* name : kCheckpointDoubles) checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    for (const char* name : kCheckpointDoubles)
+        checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
     for (const char* name : {"box", "state", "contact_springs"})
         checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
-    for (const char* name : {"box_reference_step", "contact_first", "contact_count", "contact_ids", "frames", "samples"})
+    for (const char* name : {"box_reference_step", "contact_first", "contact_count", "contact_ids",
+                             "frames", "samples"})
         checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_INT64);
     checkpoint_series_["parameters"] = h5::Series::openStrings(f, cp + "parameters");
     event_series_["step"] = h5::Series::open(f, "/events/step", H5T_NATIVE_INT64);
     event_series_["time"] = h5::Series::open(f, "/events/time", H5T_NATIVE_DOUBLE);
-    for (const char* name : kEventStrings) event_series_[name] = h5::Series::openStrings(f, std::string("/events/") + name);
+    for (const char* name : kEventStrings)
+        event_series_[name] = h5::Series::openStrings(f, std::string("/events/") + name);
 }
 
 RunFileWriter RunFileWriter::append(const std::string& path) {
@@ -331,8 +386,14 @@ std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunPar
     cs.at("step").append(&step);
     cs.at("time").append(&time);
     cs.at("strain").append(&strain);
-    const double box_row[kBoxColumns] = {box.lx(), box.ly(), box.xlo(), box.ylo(), box.shearRate(),
-                                         box.dt(), box.referenceOffset(), box.referenceStrain()};
+    const double box_row[kBoxColumns] = {box.lx(),
+                                         box.ly(),
+                                         box.xlo(),
+                                         box.ylo(),
+                                         box.shearRate(),
+                                         box.dt(),
+                                         box.referenceOffset(),
+                                         box.referenceStrain()};
     cs.at("box").append(box_row);
     const std::int64_t ref_step = box.referenceStep();
     cs.at("box_reference_step").append(&ref_step);
@@ -370,7 +431,8 @@ std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunPar
     cs.at("samples").append(&samples);
     cs.at("parameters").appendString(parametersToText(params));
     appendEvent(step, time, "checkpoint",
-                "{\"checkpoint\": " + std::to_string(index) + ", \"contacts\": " + std::to_string(count) + "}");
+                "{\"checkpoint\": " + std::to_string(index) +
+                    ", \"contacts\": " + std::to_string(count) + "}");
     return index;
 }
 
@@ -403,7 +465,9 @@ void RunFileWriter::commit(bool keep_writing) {
     syncPath(workPath(), false);
     std::error_code ec;
     std::filesystem::rename(workPath(), path_, ec);
-    if (ec) throw h5::H5Error(path_ + ": cannot replace with the new checkpoint (" + ec.message() + ")");
+    if (ec)
+        throw h5::H5Error(path_ + ": cannot replace with the new checkpoint (" + ec.message() +
+                          ")");
     syncPath(parentDirectory(path_), true);
     if (!keep_writing) return;
     // Keep writing on a fresh private copy: the committed file is never touched again.
@@ -411,13 +475,15 @@ void RunFileWriter::commit(bool keep_writing) {
         std::filesystem::copy_file(path_, workPath());
     } catch (const std::exception& e) {
         std::filesystem::remove(workPath(), ec);
-        throw h5::H5Error(workPath() + ": cannot make the working copy (" + std::string(e.what()) + ")");
+        throw h5::H5Error(workPath() + ": cannot make the working copy (" + std::string(e.what()) +
+                          ")");
     }
     file_ = h5::openFile(workPath(), true);
     openSeries();
 }
 
-RunFileReader::RunFileReader(const std::string& path) : path_(path), file_(h5::openFile(path, false)) {
+RunFileReader::RunFileReader(const std::string& path)
+    : path_(path), file_(h5::openFile(path, false)) {
     const hid_t f = file_.id();
     if (!h5::exists(f, "h5md")) throw h5::H5Error(path + ": not an H5MD file (no /h5md group)");
     if (!h5::exists(f, "h5md/modules/dem2d"))
@@ -427,16 +493,18 @@ RunFileReader::RunFileReader(const std::string& path) : path_(path), file_(h5::o
     if (v.size() != 2) throw h5::H5Error(path + ": schema version must be [major, minor]");
     version_ = {v[0], v[1]};
     if (version_.major != kSchemaMajor)
-        throw h5::H5Error(path + ": schema version " + std::to_string(v[0]) + "." + std::to_string(v[1]) +
-                          " is not readable by this dem2d (schema " + std::to_string(kSchemaMajor) + "." +
-                          std::to_string(kSchemaMinor) + "): major versions differ");
+        throw h5::H5Error(path + ": schema version " + std::to_string(v[0]) + "." +
+                          std::to_string(v[1]) + " is not readable by this dem2d (schema " +
+                          std::to_string(kSchemaMajor) + "." + std::to_string(kSchemaMinor) +
+                          "): major versions differ");
     frame_steps_ = h5::readInts(f, kFrameStep);
     checkpoint_steps_ = h5::readInts(f, "/checkpoints/step");
 }
 
 Checkpoint RunFileReader::checkpoint(std::size_t k) const {
     if (k >= checkpoint_steps_.size())
-        throw std::out_of_range(path_ + ": checkpoint " + std::to_string(k) + " does not exist (file has " +
+        throw std::out_of_range(path_ + ": checkpoint " + std::to_string(k) +
+                                " does not exist (file has " +
                                 std::to_string(checkpoint_steps_.size()) + ")");
     const hid_t f = file_.id();
     const std::string g = kParticleGroup, cp = "/checkpoints/";
@@ -444,25 +512,15 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
     c.step = checkpoint_steps_[k];
     c.time = h5::readDoubleRows(f, cp + "time", k, 1).at(0);
     c.strain = h5::readDoubleRows(f, cp + "strain", k, 1).at(0);
-    const std::vector<std::int64_t> ids = h5::readInts(f, g + "/id");
-    const std::vector<std::int64_t> species = h5::readInts(f, g + "/species");
-    const std::vector<double> diameter = h5::readDoubles(f, g + "/diameter");
-    const std::vector<double> mass = h5::readDoubles(f, g + "/mass");
-    const std::size_t n = ids.size();
-    if (species.size() != n || diameter.size() != n || mass.size() != n)
-        throw h5::H5Error(path_ + ": id, species, diameter and mass have different lengths");
+    c.particles = readStaticParticles(f, path_);
+    const std::size_t n = c.particles.size();
     const std::vector<double> state = h5::readDoubleRows(f, cp + "state", k, 1);
     if (state.size() != n * kStateColumns)
-        throw h5::H5Error(path_ + ": checkpoint state has " + std::to_string(state.size()) + " values, expected " +
-                          std::to_string(n * kStateColumns));
+        throw h5::H5Error(path_ + ": checkpoint state has " + std::to_string(state.size()) +
+                          " values, expected " + std::to_string(n * kStateColumns));
     Particles& p = c.particles;
-    p.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         const double* row = &state[i * kStateColumns];
-        p.id[i] = ids[i];
-        p.type[i] = static_cast<int>(species[i]);
-        p.radius[i] = 0.5 * diameter[i];
-        p.mass[i] = mass[i];
         p.x[i] = row[0];
         p.y[i] = row[1];
         p.vx[i] = row[2];
@@ -476,23 +534,29 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
     const std::vector<double> b = h5::readDoubleRows(f, cp + "box", k, 1);
     if (b.size() != kBoxColumns) throw h5::H5Error(path_ + ": checkpoint box must have 8 columns");
     for (double v : b)
-        if (!std::isfinite(v)) throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has a non-finite box (damaged file?)");
+        if (!std::isfinite(v))
+            throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+                              " has a non-finite box (damaged file?)");
     if (!(b[0] > 0.0 && b[1] > 0.0 && b[5] > 0.0))
-        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has a non-positive box or time step (damaged file?)");
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+                          " has a non-positive box or time step (damaged file?)");
     c.box = LeesEdwardsBox(b[0], b[1], b[4], b[5]);
     c.box.setOrigin(b[2], b[3]);
     c.box.setReference(h5::readIntRows(f, cp + "box_reference_step", k, 1).at(0), b[6], b[7]);
     c.box.setStep(c.step);
     const std::int64_t first = h5::readIntRows(f, cp + "contact_first", k, 1).at(0);
     const std::int64_t count = h5::readIntRows(f, cp + "contact_count", k, 1).at(0);
-    if (first < 0 || count < 0) throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has a negative contact range");
+    if (first < 0 || count < 0)
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+                          " has a negative contact range");
     const std::vector<std::int64_t> pair_ids = h5::readIntRows(f, cp + "contact_ids", first, count);
     const std::vector<double> springs = h5::readDoubleRows(f, cp + "contact_springs", first, count);
     c.contacts.resize(static_cast<std::size_t>(count));
     for (std::size_t q = 0; q < c.contacts.size(); ++q)
         c.contacts[q] = {pair_ids[2 * q], pair_ids[2 * q + 1], springs[2 * q], springs[2 * q + 1]};
     const std::vector<std::string> params = h5::readStrings(f, cp + "parameters");
-    if (k >= params.size()) throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has no parameters");
+    if (k >= params.size())
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has no parameters");
     try {
         c.parameters = parametersFromText(params[k]);
     } catch (const std::exception& e) {
@@ -514,43 +578,36 @@ std::vector<Event> RunFileReader::events() const {
     if (times.size() != n || wall.size() != n || kind.size() != n || detail.size() != n)
         throw h5::H5Error(path_ + ": the event table's columns have different lengths");
     std::vector<Event> out(n);
-    for (std::size_t k = 0; k < n; ++k) out[k] = {steps[k], times[k], wall[k], kind[k], detail[k]};
+    for (std::size_t k = 0; k < n; ++k)
+        out[k] = {steps[k], times[k], wall[k], kind[k], detail[k]};
     return out;
 }
 
 Frame RunFileReader::frame(std::size_t k) const {
     if (k >= frame_steps_.size())
-        throw std::out_of_range(path_ + ": frame " + std::to_string(k) + " does not exist (file has " +
-                                std::to_string(frame_steps_.size()) + ")");
+        throw std::out_of_range(path_ + ": frame " + std::to_string(k) +
+                                " does not exist (file has " + std::to_string(frame_steps_.size()) +
+                                ")");
     const hid_t f = file_.id();
     const std::string g = kParticleGroup;
     Frame fr;
     fr.step = frame_steps_[k];
     fr.time = h5::readDoubleRows(f, kFrameTime, k, 1).at(0);
-    const std::vector<std::int64_t> ids = h5::readInts(f, g + "/id");
-    const std::vector<std::int64_t> species = h5::readInts(f, g + "/species");
-    const std::vector<double> diameter = h5::readDoubles(f, g + "/diameter");
-    const std::vector<double> mass = h5::readDoubles(f, g + "/mass");
-    const std::size_t n = ids.size();
-    if (species.size() != n || diameter.size() != n || mass.size() != n)
-        throw h5::H5Error(path_ + ": id, species, diameter and mass have different lengths");
+    fr.particles = readStaticParticles(f, path_);
+    const std::size_t n = fr.particles.size();
     auto row = [&](const std::string& name, std::size_t width) {
         std::vector<double> r = h5::readDoubleRow(f, g + "/" + name + "/value", k);
         if (r.size() != n * width)
-            throw h5::H5Error(path_ + ": " + name + " has " + std::to_string(r.size()) + " values in frame " +
-                              std::to_string(k) + ", expected " + std::to_string(n * width));
+            throw h5::H5Error(path_ + ": " + name + " has " + std::to_string(r.size()) +
+                              " values in frame " + std::to_string(k) + ", expected " +
+                              std::to_string(n * width));
         return r;
     };
     const auto pos = row("position", 3), vel = row("velocity", 3), force = row("force", 3);
     const auto omega = row("omega", 1), torque = row("torque", 1);
     fr.pressure = row("pressure", 1);
     Particles& p = fr.particles;
-    p.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        p.id[i] = ids[i];
-        p.type[i] = static_cast<int>(species[i]);
-        p.radius[i] = 0.5 * diameter[i];
-        p.mass[i] = mass[i];
         p.x[i] = pos[3 * i];
         p.y[i] = pos[3 * i + 1];
         p.vx[i] = vel[3 * i];
@@ -564,9 +621,13 @@ Frame RunFileReader::frame(std::size_t k) const {
     if (edges.size() != 9) throw h5::H5Error(path_ + ": box/edges must be 3x3");
     validateParticles(p, path_, "frame " + std::to_string(k));
     for (double v : fr.pressure)
-        if (!std::isfinite(v)) throw h5::H5Error(path_ + ": frame " + std::to_string(k) + " has a non-finite pressure (damaged file?)");
+        if (!std::isfinite(v))
+            throw h5::H5Error(path_ + ": frame " + std::to_string(k) +
+                              " has a non-finite pressure (damaged file?)");
     for (double v : edges)
-        if (!std::isfinite(v)) throw h5::H5Error(path_ + ": frame " + std::to_string(k) + " has a non-finite box (damaged file?)");
+        if (!std::isfinite(v))
+            throw h5::H5Error(path_ + ": frame " + std::to_string(k) +
+                              " has a non-finite box (damaged file?)");
     fr.lx = edges[0];
     fr.ly = edges[4];
     fr.offset = h5::readDoubleRow(f, g + "/box/lees_edwards/offset/value", k).at(0);
@@ -582,9 +643,15 @@ std::map<std::string, ParameterValue> RunFileReader::parameters() const {
     std::map<std::string, ParameterValue> out;
     for (const std::string& name : h5::attributeNames(pg.id())) {
         switch (h5::attributeClass(pg.id(), name)) {
-        case H5T_STRING: out[name] = h5::readStringAttribute(pg.id(), name); break;
-        case H5T_INTEGER: out[name] = h5::readIntAttribute(pg.id(), name); break;
-        default: out[name] = h5::readDoubleAttribute(pg.id(), name); break;
+        case H5T_STRING:
+            out[name] = h5::readStringAttribute(pg.id(), name);
+            break;
+        case H5T_INTEGER:
+            out[name] = h5::readIntAttribute(pg.id(), name);
+            break;
+        default:
+            out[name] = h5::readDoubleAttribute(pg.id(), name);
+            break;
         }
     }
     return out;

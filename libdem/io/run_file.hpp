@@ -25,8 +25,8 @@ inline constexpr const char* kParticleGroup = "/particles/all";
 struct RunFileMetadata {
     std::string creator_version; ///< dem2d version string
     std::string build_type;
-    std::string scene_text;      ///< the scene file as given (empty without one)
-    std::string author;          ///< who ran it (H5MD author name)
+    std::string scene_text; ///< the scene file as given (empty without one)
+    std::string author;     ///< who ran it (H5MD author name)
 };
 
 /// The full state of a run at one step: everything needed to continue it bit for bit.
@@ -34,19 +34,20 @@ struct Checkpoint {
     std::int64_t step = 0;
     double time = 0.0;
     double strain = 0.0;
-    Particles particles;            ///< positions, velocities, spins, forces and torques of `step`
-    LeesEdwardsBox box;             ///< geometry, rate, dt, step and reference point
+    Particles particles; ///< positions, velocities, spins, forces and torques of `step`
+    LeesEdwardsBox box;  ///< geometry, rate, dt, step and reference point
     std::vector<ContactRecord> contacts;
-    RunParameters parameters;       ///< in force for the segment that ends at this checkpoint
-    std::int64_t frames = 0;        ///< frame rows committed with it
-    std::int64_t samples = 0;       ///< observable rows committed with it
+    RunParameters parameters; ///< in force for the segment that ends at this checkpoint
+    std::int64_t frames = 0;  ///< frame rows committed with it
+    std::int64_t samples = 0; ///< observable rows committed with it
 };
 
 struct Event {
     std::int64_t step = 0;
     double time = 0.0;
     std::string wall_clock; ///< UTC, ISO 8601
-    std::string kind;       ///< created, prepared, shear-started, parameter-changed, checkpoint, snapshot, restarted, stopped
+    std::string kind;       ///< created, prepared, shear-started, parameter-changed, checkpoint,
+                            ///< snapshot, restarted, stopped
     std::string detail;     ///< a JSON object
 };
 
@@ -66,7 +67,8 @@ public:
     /// Appends a full snapshot of the current state; `pressure` is p_i^(c) by storage index.
     void appendFrame(const Simulation& sim, const std::vector<double>& pressure);
     void appendObservables(std::int64_t step, double time, const Observables& o);
-    void appendEvent(std::int64_t step, double time, const std::string& kind, const std::string& detail_json);
+    void appendEvent(std::int64_t step, double time, const std::string& kind,
+                     const std::string& detail_json);
     /// Appends a checkpoint of `sim` run with `params` (and its event); returns its index.
     std::int64_t appendCheckpoint(const Simulation& sim, const RunParameters& params);
     /// Makes everything appended so far the file at `path` (atomically). With `keep_writing`, later
@@ -74,7 +76,8 @@ public:
     void commit(bool keep_writing = true);
     /// Drops everything appended since the last commit, then appends one event and commits it
     /// (a run that fails records why it stopped; its last checkpoint stays the file's end).
-    void discardAndRecord(std::int64_t step, double time, const std::string& kind, const std::string& detail_json);
+    void discardAndRecord(std::int64_t step, double time, const std::string& kind,
+                          const std::string& detail_json);
     bool isOpen() const { return file_.valid(); }
     /// Records how the preparation ended, as attributes of /parameters.
     void recordPreparation(std::int64_t relaxation_steps, double kinetic_energy_per_particle);

@@ -9,7 +9,8 @@ namespace dem {
 
 NeighborList::NeighborList(double max_range, double skin, bool keep_history)
     : max_range_(max_range), skin_(skin), keep_history_(keep_history) {
-    if (!(max_range > 0.0)) throw std::invalid_argument("neighbour list: interaction range must be > 0");
+    if (!(max_range > 0.0))
+        throw std::invalid_argument("neighbour list: interaction range must be > 0");
     if (!(skin >= 0.0)) throw std::invalid_argument("neighbour list: skin must be >= 0");
 }
 
@@ -68,7 +69,9 @@ void NeighborList::collectCandidates(const Particles& p, const LeesEdwardsBox& b
         c %= ncx;
         return c < 0 ? c + ncx : c;
     };
-    auto cellY = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / wy)), 0, ncy - 1); };
+    auto cellY = [&](double y) {
+        return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / wy)), 0, ncy - 1);
+    };
 
     // Counting sort of particles into cells; each cell's members stay in ascending index order.
     std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(ncx) * ncy + 1, 0);
@@ -77,10 +80,12 @@ void NeighborList::collectCandidates(const Particles& p, const LeesEdwardsBox& b
         cell_of[i] = cellY(p.y[i]) * ncx + cellX(p.x[i]);
         ++cell_start[cell_of[i] + 1];
     }
-    for (std::size_t c = 0; c + 1 < cell_start.size(); ++c) cell_start[c + 1] += cell_start[c];
+    for (std::size_t c = 0; c + 1 < cell_start.size(); ++c)
+        cell_start[c + 1] += cell_start[c];
     std::vector<std::uint32_t> members(n);
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+        members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 
     for (std::size_t i = 0; i < n; ++i) {
         row.clear();
@@ -130,7 +135,8 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
                 std::uint32_t a = row_start_[i];
                 const std::uint32_t a_end = row_start_[i + 1];
                 for (std::uint32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
-                    while (a < a_end && neighbors_[a] < new_neighbors[b]) ++a;
+                    while (a < a_end && neighbors_[a] < new_neighbors[b])
+                        ++a;
                     if (a < a_end && neighbors_[a] == new_neighbors[b]) {
                         carried.sx[b] = history_.sx[a];
                         carried.sy[b] = history_.sy[a];
@@ -170,7 +176,8 @@ std::vector<ContactRecord> exportHistory(const NeighborList& list, const Particl
     return out;
 }
 
-void importHistory(NeighborList& list, const Particles& p, const std::vector<ContactRecord>& records) {
+void importHistory(NeighborList& list, const Particles& p,
+                   const std::vector<ContactRecord>& records) {
     if (records.empty()) return;
     if (!list.keepsHistory())
         throw std::runtime_error("contact history given for a scene without friction");
@@ -178,7 +185,8 @@ void importHistory(NeighborList& list, const Particles& p, const std::vector<Con
     auto indexOf = [&](std::int64_t id) -> std::size_t {
         auto it = std::lower_bound(p.id.begin(), p.id.end(), id);
         if (it == p.id.end() || *it != id)
-            throw std::runtime_error("contact history names unknown particle id " + std::to_string(id));
+            throw std::runtime_error("contact history names unknown particle id " +
+                                     std::to_string(id));
         return static_cast<std::size_t>(it - p.id.begin());
     };
     auto slotOf = [&](std::size_t i, std::size_t j) -> std::uint32_t {
@@ -187,7 +195,8 @@ void importHistory(NeighborList& list, const Particles& p, const std::vector<Con
         auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(j));
         if (it == last || *it != j)
             throw std::runtime_error("contact history pair (" + std::to_string(p.id[i]) + ", " +
-                                     std::to_string(p.id[j]) + ") is not within the interaction range");
+                                     std::to_string(p.id[j]) +
+                                     ") is not within the interaction range");
         return static_cast<std::uint32_t>(it - nb.begin());
     };
     TangentialHistory& h = list.history();

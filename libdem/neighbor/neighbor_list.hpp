@@ -85,6 +85,7 @@ std::vector<ContactRecord> exportHistory(const NeighborList& list, const Particl
 
 /// Put springs back into a freshly built list; a record whose pair is not in the list (or whose
 /// ids are unknown) throws std::runtime_error naming the pair.
-void importHistory(NeighborList& list, const Particles& p, const std::vector<ContactRecord>& records);
+void importHistory(NeighborList& list, const Particles& p,
+                   const std::vector<ContactRecord>& records);
 
 } // namespace dem

@@ -8,11 +8,15 @@
 namespace dem {
 namespace {
 
-int sign(double v) { return (v > 0.0) - (v < 0.0); }
+int sign(double v) {
+    return (v > 0.0) - (v < 0.0);
+}
 
 } // namespace
 
-int defaultProfileBins(double ly) { return std::max(1, static_cast<int>(std::floor(ly / 2.0))); }
+int defaultProfileBins(double ly) {
+    return std::max(1, static_cast<int>(std::floor(ly / 2.0)));
+}
 
 Observables measure(const Particles& p, const LeesEdwardsBox& box, const NeighborList& list,
                     const ParticleVirials& virials, const FlowProfile& profile) {
@@ -44,7 +48,8 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
     const int bins = std::max(1, profile.bins);
     std::vector<double> bin_mass(bins, 0.0), bin_momentum(bins, 0.0);
     auto binOf = [&](double y) {
-        return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / box.ly() * bins)), 0, bins - 1);
+        return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / box.ly() * bins)), 0,
+                          bins - 1);
     };
     for (std::size_t i = 0; i < n; ++i) {
         const int b = binOf(p.y[i]);
@@ -106,8 +111,9 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
             }
         }
     }
-    o.torque_sign_correlation = contacts > 0 ? static_cast<double>(sign_sum) / static_cast<double>(contacts)
-                                             : std::numeric_limits<double>::quiet_NaN();
+    o.torque_sign_correlation = contacts > 0
+                                    ? static_cast<double>(sign_sum) / static_cast<double>(contacts)
+                                    : std::numeric_limits<double>::quiet_NaN();
     o.max_overlap = max_overlap;
     return o;
 }
@@ -126,43 +132,44 @@ std::vector<double> particlePressure(const Particles& p, const ParticleVirials& 
 }
 
 const std::vector<std::string>& observableNames() {
-    static const std::vector<std::string> names = {
-        "strain",
-        "shear_stress",
-        "shear_stress_repulsive",
-        "shear_stress_attractive",
-        "shear_stress_dissipative",
-        "shear_stress_tangential",
-        "shear_stress_kinetic",
-        "pressure",
-        "pressure_repulsive",
-        "pressure_attractive",
-        "pressure_dissipative",
-        "pressure_tangential",
-        "pressure_kinetic",
-        "normal_stress_difference",
-        "coordination",
-        "torque_rms",
-        "mean_spin_ratio",
-        "torque_sign_correlation",
-        "kinetic_energy",
-        "fluctuating_kinetic_energy",
-        "rotational_energy",
-        "max_overlap"};
+    static const std::vector<std::string> names = {"strain",
+                                                   "shear_stress",
+                                                   "shear_stress_repulsive",
+                                                   "shear_stress_attractive",
+                                                   "shear_stress_dissipative",
+                                                   "shear_stress_tangential",
+                                                   "shear_stress_kinetic",
+                                                   "pressure",
+                                                   "pressure_repulsive",
+                                                   "pressure_attractive",
+                                                   "pressure_dissipative",
+                                                   "pressure_tangential",
+                                                   "pressure_kinetic",
+                                                   "normal_stress_difference",
+                                                   "coordination",
+                                                   "torque_rms",
+                                                   "mean_spin_ratio",
+                                                   "torque_sign_correlation",
+                                                   "kinetic_energy",
+                                                   "fluctuating_kinetic_energy",
+                                                   "rotational_energy",
+                                                   "max_overlap"};
     return names;
 }
 
 std::vector<double> flatten(const Observables& o) {
     std::vector<double> v = {o.strain, o.total.xy};
-    for (const auto& s : o.part) v.push_back(s.xy);
+    for (const auto& s : o.part)
+        v.push_back(s.xy);
     v.push_back(o.kinetic.xy);
     v.push_back(o.total.pressure());
-    for (const auto& s : o.part) v.push_back(s.pressure());
+    for (const auto& s : o.part)
+        v.push_back(s.pressure());
     v.push_back(o.kinetic.pressure());
     v.push_back(o.total.xx - o.total.yy);
-    v.insert(v.end(), {o.coordination, o.torque_rms, o.mean_spin_ratio, o.torque_sign_correlation,
-                       o.kinetic_energy, o.fluctuating_kinetic_energy, o.rotational_energy,
-                       o.max_overlap});
+    v.insert(v.end(),
+             {o.coordination, o.torque_rms, o.mean_spin_ratio, o.torque_sign_correlation,
+              o.kinetic_energy, o.fluctuating_kinetic_energy, o.rotational_energy, o.max_overlap});
     return v;
 }
 

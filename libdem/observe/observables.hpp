@@ -23,18 +23,19 @@ struct StressTensor {
 
 struct Observables {
     double strain = 0.0;
-    std::array<StressTensor, kVirialPartCount> part{}; ///< repulsive, attractive, dissipative, tangential
+    std::array<StressTensor, kVirialPartCount>
+        part{}; ///< repulsive, attractive, dissipative, tangential
     StressTensor kinetic{};
-    StressTensor total{}; ///< sum of the five parts
+    StressTensor total{};                 ///< sum of the five parts
     double coordination = 0.0;            ///< z = 2 N_contacts / N
     double torque_rms = 0.0;              ///< <tau_i^2>^(1/2)
     double mean_spin_ratio = 0.0;         ///< Omega = <omega_i> / (-rate/2); NaN without shear
     double torque_sign_correlation = 0.0; ///< C_tau over contacts, sgn(0) = 0; NaN without contacts
     double kinetic_energy = 0.0;          ///< sum m v^2 / 2, lab frame
     double fluctuating_kinetic_energy = 0.0; ///< sum m dv^2 / 2, relative to V_x(y)
-    double rotational_energy = 0.0;       ///< sum I omega^2 / 2
-    double max_overlap = 0.0;             ///< max (d_ij - r_ij) over contacts [d0]
-    double max_overlap_fraction = 0.0;    ///< max (d_ij - r_ij) / d_ij over contacts (not stored)
+    double rotational_energy = 0.0;          ///< sum I omega^2 / 2
+    double max_overlap = 0.0;                ///< max (d_ij - r_ij) over contacts [d0]
+    double max_overlap_fraction = 0.0; ///< max (d_ij - r_ij) / d_ij over contacts (not stored)
     std::int64_t max_overlap_id_i = -1, max_overlap_id_j = -1; ///< the pair of the largest fraction
 };
 

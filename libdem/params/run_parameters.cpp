@@ -27,7 +27,8 @@ std::int64_t RunParameters::targetStepFrom(std::int64_t step, double accumulated
     if (steps >= 0) return steps;
     const double remaining = strain - accumulated_strain;
     if (remaining <= 0.0) return step;
-    return step + static_cast<std::int64_t>(std::ceil(remaining / (std::fabs(shear_rate) * dt) - 1e-9));
+    return step +
+           static_cast<std::int64_t>(std::ceil(remaining / (std::fabs(shear_rate) * dt) - 1e-9));
 }
 
 ChangeRule changeRule(const std::string& key) {
@@ -46,28 +47,36 @@ void RunParameters::validate() const {
         if (!(phi > 0.0 && phi < 1.0)) bad("phi", phi, "must lie in (0, 1)");
         if (!(diameter_ratio >= 1.0)) bad("diameter-ratio", diameter_ratio, "must be >= 1");
     }
-    if (contact.attraction < 0.0 || !std::isfinite(contact.attraction)) bad("attraction", contact.attraction, "must be >= 0");
+    if (contact.attraction < 0.0 || !std::isfinite(contact.attraction))
+        bad("attraction", contact.attraction, "must be >= 0");
     if (!(dt > 0.0) || !std::isfinite(dt)) bad("dt", dt, "must be > 0");
     if (!std::isfinite(shear_rate)) bad("shear-rate", shear_rate, "must be finite");
     if (steps < -1) bad("steps", static_cast<double>(steps), "must be >= 0");
     if (steps < 0) {
         if (!(strain >= 0.0) || !std::isfinite(strain)) bad("strain", strain, "must be >= 0");
-        if (shear_rate == 0.0) bad("shear-rate", 0.0, "is zero, so the strain target cannot be reached: give --steps");
+        if (shear_rate == 0.0)
+            bad("shear-rate", 0.0, "is zero, so the strain target cannot be reached: give --steps");
     }
     if (!(skin > 0.0)) bad("skin", skin, "must be > 0");
-    if (!(overlap_guard >= 0.0 && overlap_guard < 1.0)) bad("overlap-guard", overlap_guard, "must lie in [0, 1)");
-    if (sample_interval < 1) bad("sample-interval", static_cast<double>(sample_interval), "must be >= 1");
-    if (frame_interval < 0) bad("frame-interval", static_cast<double>(frame_interval), "must be >= 0");
+    if (!(overlap_guard >= 0.0 && overlap_guard < 1.0))
+        bad("overlap-guard", overlap_guard, "must lie in [0, 1)");
+    if (sample_interval < 1)
+        bad("sample-interval", static_cast<double>(sample_interval), "must be >= 1");
+    if (frame_interval < 0)
+        bad("frame-interval", static_cast<double>(frame_interval), "must be >= 0");
     if (!(window_end >= window_start)) bad("window-end", window_end, "must be >= window-start");
     if (profile_bins < 0) bad("profile-bins", profile_bins, "must be >= 0");
     if (threads < 1) bad("threads", threads, "must be >= 1");
     if (!(relax_ke > 0.0)) bad("relax-ke", relax_ke, "must be > 0");
     if (relax_drag < 0.0) bad("relax-drag", relax_drag, "must be >= 0");
-    if (relax_max_steps < 1) bad("relax-max-steps", static_cast<double>(relax_max_steps), "must be >= 1");
-    if (checkpoint_interval < 0) bad("checkpoint-interval", static_cast<double>(checkpoint_interval), "must be >= 0");
+    if (relax_max_steps < 1)
+        bad("relax-max-steps", static_cast<double>(relax_max_steps), "must be >= 1");
+    if (checkpoint_interval < 0)
+        bad("checkpoint-interval", static_cast<double>(checkpoint_interval), "must be >= 0");
     if (checkpoint_strain < 0.0) bad("checkpoint-strain", checkpoint_strain, "must be >= 0");
     if (checkpoint_wall < 0.0) bad("checkpoint-wall", checkpoint_wall, "must be >= 0");
-    if (seed > static_cast<std::uint64_t>(INT64_MAX)) bad("seed", static_cast<double>(seed), "must be < 2^63");
+    if (seed > static_cast<std::uint64_t>(INT64_MAX))
+        bad("seed", static_cast<double>(seed), "must be < 2^63");
     if (out.empty()) throw std::invalid_argument("out: an output file name is required");
 }
 
@@ -106,33 +115,61 @@ using S = std::string;
 // The single list of physics keys, in file order.
 const std::vector<KeyBinding>& bindings() {
     static const std::vector<KeyBinding> table = {
-        key<I>("N", [](RunParameters& p) -> auto& { return p.n; }),
-        key<double>("phi", [](RunParameters& p) -> auto& { return p.phi; }),
-        key<double>("diameter-ratio", [](RunParameters& p) -> auto& { return p.diameter_ratio; }),
-        key<I>("seed", [](RunParameters& p) -> auto& { return p.seed; }),
-        key<double>("relax-ke", [](RunParameters& p) -> auto& { return p.relax_ke; }),
-        key<double>("relax-drag", [](RunParameters& p) -> auto& { return p.relax_drag; }),
-        key<I>("relax-max-steps", [](RunParameters& p) -> auto& { return p.relax_max_steps; }),
-        key<S>("from-lammps", [](RunParameters& p) -> auto& { return p.from_lammps; }),
-        key<double>("kn", [](RunParameters& p) -> auto& { return p.contact.kn; }),
-        key<double>("kt", [](RunParameters& p) -> auto& { return p.contact.kt; }),
-        key<double>("mu", [](RunParameters& p) -> auto& { return p.contact.mu; }),
-        key<double>("gamma-n", [](RunParameters& p) -> auto& { return p.contact.gamma_n; }),
-        key<double>("attraction", [](RunParameters& p) -> auto& { return p.contact.attraction; }),
-        key<double>("shear-rate", [](RunParameters& p) -> auto& { return p.shear_rate; }),
-        key<double>("strain", [](RunParameters& p) -> auto& { return p.strain; }),
-        key<I>("steps", [](RunParameters& p) -> auto& { return p.steps; }),
-        key<double>("dt", [](RunParameters& p) -> auto& { return p.dt; }),
-        key<double>("skin", [](RunParameters& p) -> auto& { return p.skin; }),
-        key<double>("overlap-guard", [](RunParameters& p) -> auto& { return p.overlap_guard; }),
-        key<I>("sample-interval", [](RunParameters& p) -> auto& { return p.sample_interval; }),
-        key<I>("frame-interval", [](RunParameters& p) -> auto& { return p.frame_interval; }),
-        key<double>("window-start", [](RunParameters& p) -> auto& { return p.window_start; }),
-        key<double>("window-end", [](RunParameters& p) -> auto& { return p.window_end; }),
-        key<I>("profile-bins", [](RunParameters& p) -> auto& { return p.profile_bins; }),
-        key<I>("checkpoint-interval", [](RunParameters& p) -> auto& { return p.checkpoint_interval; }),
-        key<double>("checkpoint-strain", [](RunParameters& p) -> auto& { return p.checkpoint_strain; }),
-        key<double>("checkpoint-wall", [](RunParameters& p) -> auto& { return p.checkpoint_wall; }),
+        key<I>(
+            "N", [](RunParameters & p) -> auto& { return p.n; }),
+        key<double>(
+            "phi", [](RunParameters & p) -> auto& { return p.phi; }),
+        key<double>(
+            "diameter-ratio", [](RunParameters & p) -> auto& { return p.diameter_ratio; }),
+        key<I>(
+            "seed", [](RunParameters & p) -> auto& { return p.seed; }),
+        key<double>(
+            "relax-ke", [](RunParameters & p) -> auto& { return p.relax_ke; }),
+        key<double>(
+            "relax-drag", [](RunParameters & p) -> auto& { return p.relax_drag; }),
+        key<I>(
+            "relax-max-steps", [](RunParameters & p) -> auto& { return p.relax_max_steps; }),
+        key<S>(
+            "from-lammps", [](RunParameters & p) -> auto& { return p.from_lammps; }),
+        key<double>(
+            "kn", [](RunParameters & p) -> auto& { return p.contact.kn; }),
+        key<double>(
+            "kt", [](RunParameters & p) -> auto& { return p.contact.kt; }),
+        key<double>(
+            "mu", [](RunParameters & p) -> auto& { return p.contact.mu; }),
+        key<double>(
+            "gamma-n", [](RunParameters & p) -> auto& { return p.contact.gamma_n; }),
+        key<double>(
+            "attraction", [](RunParameters & p) -> auto& { return p.contact.attraction; }),
+        key<double>(
+            "shear-rate", [](RunParameters & p) -> auto& { return p.shear_rate; }),
+        key<double>(
+            "strain", [](RunParameters & p) -> auto& { return p.strain; }),
+        key<I>(
+            "steps", [](RunParameters & p) -> auto& { return p.steps; }),
+        key<double>(
+            "dt", [](RunParameters & p) -> auto& { return p.dt; }),
+        key<double>(
+            "skin", [](RunParameters & p) -> auto& { return p.skin; }),
+        key<double>(
+            "overlap-guard", [](RunParameters & p) -> auto& { return p.overlap_guard; }),
+        key<I>(
+            "sample-interval", [](RunParameters & p) -> auto& { return p.sample_interval; }),
+        key<I>(
+            "frame-interval", [](RunParameters & p) -> auto& { return p.frame_interval; }),
+        key<double>(
+            "window-start", [](RunParameters & p) -> auto& { return p.window_start; }),
+        key<double>(
+            "window-end", [](RunParameters & p) -> auto& { return p.window_end; }),
+        key<I>(
+            "profile-bins", [](RunParameters & p) -> auto& { return p.profile_bins; }),
+        key<I>(
+            "checkpoint-interval",
+            [](RunParameters & p) -> auto& { return p.checkpoint_interval; }),
+        key<double>(
+            "checkpoint-strain", [](RunParameters & p) -> auto& { return p.checkpoint_strain; }),
+        key<double>(
+            "checkpoint-wall", [](RunParameters & p) -> auto& { return p.checkpoint_wall; }),
     };
     return table;
 }
@@ -141,7 +178,8 @@ const std::vector<KeyBinding>& bindings() {
 
 std::vector<NamedParameter> physicsParameters(const RunParameters& p) {
     std::vector<NamedParameter> out;
-    for (const KeyBinding& b : bindings()) out.push_back({b.name, b.get(p)});
+    for (const KeyBinding& b : bindings())
+        out.push_back({b.name, b.get(p)});
     return out;
 }
 
@@ -160,7 +198,8 @@ std::string formatValue(const ParameterValue& v) {
 
 std::string parametersToText(const RunParameters& p) {
     std::string text;
-    for (const NamedParameter& n : physicsParameters(p)) text += n.name + " = " + formatValue(n.value) + "\n";
+    for (const NamedParameter& n : physicsParameters(p))
+        text += n.name + " = " + formatValue(n.value) + "\n";
     return text;
 }
 
@@ -174,21 +213,28 @@ RunParameters parametersFromText(const std::string& text) {
         ++line_no;
         const auto eq = line.find('=');
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        if (eq == std::string::npos) throw std::invalid_argument("parameter text line " + std::to_string(line_no) + ": no '='");
+        if (eq == std::string::npos)
+            throw std::invalid_argument("parameter text line " + std::to_string(line_no) +
+                                        ": no '='");
         auto trim = [](std::string t) {
             t.erase(0, t.find_first_not_of(" \t\r"));
             t.erase(t.find_last_not_of(" \t\r") + 1);
             return t;
         };
         const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
-        auto it = std::find_if(defaults.begin(), defaults.end(), [&](const NamedParameter& d) { return d.name == key; });
-        if (it == defaults.end()) throw std::invalid_argument("parameter text: unknown key '" + key + "'");
+        auto it = std::find_if(defaults.begin(), defaults.end(),
+                               [&](const NamedParameter& d) { return d.name == key; });
+        if (it == defaults.end())
+            throw std::invalid_argument("parameter text: unknown key '" + key + "'");
         NamedParameter parsed{key, value};
         try {
-            if (std::holds_alternative<double>(it->value)) parsed.value = std::stod(value);
-            else if (std::holds_alternative<std::int64_t>(it->value)) parsed.value = static_cast<std::int64_t>(std::stoll(value));
+            if (std::holds_alternative<double>(it->value))
+                parsed.value = std::stod(value);
+            else if (std::holds_alternative<std::int64_t>(it->value))
+                parsed.value = static_cast<std::int64_t>(std::stoll(value));
         } catch (const std::exception&) {
-            throw std::invalid_argument("parameter text: '" + key + " = " + value + "' is not a number");
+            throw std::invalid_argument("parameter text: '" + key + " = " + value +
+                                        "' is not a number");
         }
         setParameter(p, parsed);
     }

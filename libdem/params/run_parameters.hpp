@@ -24,11 +24,12 @@ struct RunParameters {
     ContactParameters contact;
     // shear protocol and integration
     double shear_rate = 1e-4;
-    double strain = 10.0;      ///< target accumulated strain of the shear run
-    std::int64_t steps = -1;   ///< target shear steps; -1: derived from strain
+    double strain = 10.0;    ///< target accumulated strain of the shear run
+    std::int64_t steps = -1; ///< target shear steps; -1: derived from strain
     double dt = 2.5e-3;
     double skin = 0.3;
-    double overlap_guard = 0.6;  ///< stop when a sampled overlap exceeds this fraction of d_ij; 0: off
+    double overlap_guard =
+        0.6; ///< stop when a sampled overlap exceeds this fraction of d_ij; 0: off
     // sampling and output
     std::int64_t sample_interval = 1000;
     std::int64_t frame_interval = 0; ///< 0: first and last frame only

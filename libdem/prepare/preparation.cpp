@@ -12,14 +12,17 @@ namespace dem {
 namespace {
 
 /// Uniform double in [0, 1) from the top 53 bits: the same numbers on every platform.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform01(std::mt19937_64& rng) {
+    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
 } // namespace
 
 double boxLengthFor(int n, double phi, double diameter_ratio) {
     const int n_small = n / 2;
     const int n_large = n - n_small;
-    const double area = std::numbers::pi / 4.0 * (n_small + n_large * diameter_ratio * diameter_ratio);
+    const double area =
+        std::numbers::pi / 4.0 * (n_small + n_large * diameter_ratio * diameter_ratio);
     return std::sqrt(area / phi);
 }
 
@@ -67,7 +70,10 @@ PreparedState prepare(const PreparationSettings& s, const ContactParameters& con
         sim.step(false);
         ++step;
         ke = sim.kineticEnergyPerParticle();
-        if (!std::isfinite(ke)) throw std::runtime_error("preparation: kinetic energy became non-finite at relaxation step " + std::to_string(step));
+        if (!std::isfinite(ke))
+            throw std::runtime_error(
+                "preparation: kinetic energy became non-finite at relaxation step " +
+                std::to_string(step));
         relaxed = ke < s.ke_threshold && (ke < previous || ke == 0.0);
         if (progress && step % 1000 == 0) progress(step, ke);
     }

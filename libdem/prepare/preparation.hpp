@@ -19,8 +19,8 @@ struct PreparationSettings {
     double phi = 0.80;
     double diameter_ratio = 1.4; ///< large/small diameter; 50:50 mixture, m proportional to d^2
     std::uint64_t seed = 1;
-    double ke_threshold = 1e-8;   ///< per particle [kn d0^2]
-    double drag = 0.5;            ///< [m0 sqrt(kn/m0)]
+    double ke_threshold = 1e-8; ///< per particle [kn d0^2]
+    double drag = 0.5;          ///< [m0 sqrt(kn/m0)]
     std::int64_t max_steps = 2000000;
     double skin = 0.3;
     double dt = 2.5e-3;
@@ -42,8 +42,9 @@ Particles placeRandomly(int n, double box_length, double diameter_ratio, std::ui
 
 /// Placement followed by relaxation; `progress(step, ke_per_particle)` is called now and then.
 /// Relaxed means sum m v^2 / 2N below the threshold while falling (placement starts at rest, where
-/// it is small before anything has moved), or exactly zero. Throws std::runtime_error when max_steps pass without reaching the threshold. Velocities and
-/// spins are zeroed at the end, so shear starts from rest.
+/// it is small before anything has moved), or exactly zero. Throws std::runtime_error when
+/// max_steps pass without reaching the threshold. Velocities and spins are zeroed at the end, so
+/// shear starts from rest.
 PreparedState prepare(const PreparationSettings& s, const ContactParameters& contact,
                       const std::function<void(std::int64_t, double)>& progress = {});
 

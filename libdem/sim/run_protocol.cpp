@@ -65,8 +65,8 @@ Simulation restore(const Checkpoint& cp, const RunParameters& params, const Lees
 /// The shear steps of one invocation, from the simulation's current step to `target`.
 class ShearLoop {
 public:
-    ShearLoop(Simulation& sim, RunFileWriter& writer, const RunParameters& params, const RunHooks& hooks,
-              RunReport& report)
+    ShearLoop(Simulation& sim, RunFileWriter& writer, const RunParameters& params,
+              const RunHooks& hooks, RunReport& report)
         : sim_(sim), writer_(writer), params_(params), hooks_(hooks), report_(report) {}
 
     void run(std::int64_t target) {
@@ -75,29 +75,36 @@ public:
         double last_checkpoint_strain = sim_.box().strain();
         const std::int64_t first = sim_.stepCount() + 1;
         for (std::int64_t step = first; step <= target; ++step) {
-            const bool frame = step == target || (params_.frame_interval > 0 && step % params_.frame_interval == 0);
+            const bool frame = step == target ||
+                               (params_.frame_interval > 0 && step % params_.frame_interval == 0);
             const bool sample = frame || step % params_.sample_interval == 0;
             sim_.step(sample);
             ++report_.steps_run;
             if (sample) {
                 if (!std::isfinite(sim_.observables().kinetic_energy))
-                    throw std::runtime_error("non-finite kinetic energy at shear step " + std::to_string(step));
+                    throw std::runtime_error("non-finite kinetic energy at shear step " +
+                                             std::to_string(step));
                 record(frame);
             }
-            if (hooks_.progress && (step % 256 == 0 || step == target)) hooks_.progress("shear", step, target);
+            if (hooks_.progress && (step % 256 == 0 || step == target))
+                hooks_.progress("shear", step, target);
             if (step == target) break;
             if (hooks_.stop_signal && hooks_.stop_signal->load() != 0) {
                 report_.stop = StopReason::Signal;
                 report_.signal = hooks_.stop_signal->load();
                 checkpoint();
-                event("stopped", "{\"reason\": \"signal\", \"signal\": " + std::to_string(report_.signal) + "}");
+                event("stopped", "{\"reason\": \"signal\", \"signal\": " +
+                                     std::to_string(report_.signal) + "}");
                 writer_.commit(false);
                 break;
             }
-            const bool due = (params_.checkpoint_interval > 0 && step % params_.checkpoint_interval == 0) ||
-                             (params_.checkpoint_strain > 0.0 &&
-                              std::fabs(sim_.box().strain() - last_checkpoint_strain) >= params_.checkpoint_strain) ||
-                             (params_.checkpoint_wall > 0.0 && secondsSince(last_checkpoint) >= params_.checkpoint_wall);
+            const bool due =
+                (params_.checkpoint_interval > 0 && step % params_.checkpoint_interval == 0) ||
+                (params_.checkpoint_strain > 0.0 &&
+                 std::fabs(sim_.box().strain() - last_checkpoint_strain) >=
+                     params_.checkpoint_strain) ||
+                (params_.checkpoint_wall > 0.0 &&
+                 secondsSince(last_checkpoint) >= params_.checkpoint_wall);
             if (due) {
                 checkpoint();
                 writer_.commit();
@@ -149,14 +156,16 @@ void runGuarded(ShearLoop& loop, RunFileWriter& writer, Simulation& sim, std::in
         try {
             loop.run(target);
         } catch (const NumericalFailure& e) {
-            throw NumericalFailure(std::string(e.what()) + "; " + writer.path() + " keeps the last checkpoint (step " +
+            throw NumericalFailure(std::string(e.what()) + "; " + writer.path() +
+                                   " keeps the last checkpoint (step " +
                                    std::to_string(loop.lastCheckpointStep()) + ")");
         }
     } catch (const std::exception& e) {
         if (writer.isOpen()) {
             try {
-                writer.discardAndRecord(sim.stepCount(), static_cast<double>(sim.stepCount()) * sim.box().dt(), "stopped",
-                                        "{\"reason\": \"error\", \"message\": " + quoted(e.what()) + "}");
+                writer.discardAndRecord(
+                    sim.stepCount(), static_cast<double>(sim.stepCount()) * sim.box().dt(),
+                    "stopped", "{\"reason\": \"error\", \"message\": " + quoted(e.what()) + "}");
             } catch (const std::exception&) {
                 // The original error is the one to report; the committed file is intact either way.
             }
@@ -184,7 +193,8 @@ InitialState initialState(RunParameters& params, const RunHooks& hooks) {
         // Resolve what the file defines, so /parameters describes the system that ran.
         params.n = static_cast<int>(s.particles.size());
         double area = 0.0;
-        for (double r : s.particles.radius) area += std::numbers::pi * r * r;
+        for (double r : s.particles.radius)
+            area += std::numbers::pi * r * r;
         params.phi = area / s.box.area();
         return s;
     }
@@ -209,7 +219,8 @@ InitialState initialState(RunParameters& params, const RunHooks& hooks) {
     return s;
 }
 
-void warnAboutTimeStep(const Simulation& sim, const RunParameters& params, const RunHooks& hooks, RunReport& report) {
+void warnAboutTimeStep(const Simulation& sim, const RunParameters& params, const RunHooks& hooks,
+                       RunReport& report) {
     const ContactTime tc = lightestPairContactTime(sim.particles(), params.contact, params.dt);
     if (tc.steps < 50.0) {
         std::ostringstream m;
@@ -251,13 +262,15 @@ std::vector<WindowAverage> windowAverages(const RunFileReader& file, double from
             a.mean += v[k];
             ++a.samples;
         }
-        a.mean = a.samples ? a.mean / static_cast<double>(a.samples) : std::numeric_limits<double>::quiet_NaN();
+        a.mean = a.samples ? a.mean / static_cast<double>(a.samples)
+                           : std::numeric_limits<double>::quiet_NaN();
         out.push_back(a);
     }
     return out;
 }
 
-RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool overwrite, const RunHooks& hooks) {
+RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool overwrite,
+                      const RunHooks& hooks) {
     params.validate();
     const auto t0 = Clock::now();
     RunReport report;
@@ -268,7 +281,8 @@ RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool ov
             std::string state = "it is not a dem2d run file";
             try {
                 RunFileReader file(params.out);
-                const std::int64_t reached = file.checkpointCount() ? file.checkpointSteps().back() : -1;
+                const std::int64_t reached =
+                    file.checkpointCount() ? file.checkpointSteps().back() : -1;
                 const Checkpoint last = file.checkpoint(file.checkpointCount() - 1);
                 RunParameters stored = last.parameters;
                 stored.threads = params.threads;
@@ -279,7 +293,8 @@ RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool ov
                     return report;
                 }
                 state = samePhysics(stored, params)
-                            ? "it holds this run up to step " + std::to_string(reached) + "; continue it with --restart " + params.out
+                            ? "it holds this run up to step " + std::to_string(reached) +
+                                  "; continue it with --restart " + params.out
                             : "it holds a different run";
             } catch (const std::exception&) {
             }
@@ -301,23 +316,25 @@ RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool ov
     warnAboutTimeStep(sim, params, hooks, report);
 
     RunFileWriter writer(params.out, params, meta, sim);
-    writer.appendEvent(0, 0.0, "created",
-                       "{\"scene\": \"/parameters/scene\", \"parameters\": " + quoted(parametersToText(params)) +
-                           ", \"version\": " + quoted(meta.creator_version) + ", \"build_type\": " +
-                           quoted(meta.build_type) + ", \"host\": " + quoted(hostName()) + "}");
+    writer.appendEvent(
+        0, 0.0, "created",
+        "{\"scene\": \"/parameters/scene\", \"parameters\": " + quoted(parametersToText(params)) +
+            ", \"version\": " + quoted(meta.creator_version) + ", \"build_type\": " +
+            quoted(meta.build_type) + ", \"host\": " + quoted(hostName()) + "}");
     if (params.from_lammps.empty()) {
         writer.recordPreparation(init.relaxation_steps, init.relaxed_ke);
         std::ostringstream d;
         d.precision(17);
-        d << "{\"relaxation_steps\": " << init.relaxation_steps << ", \"kinetic_energy_per_particle\": "
-          << init.relaxed_ke << "}";
+        d << "{\"relaxation_steps\": " << init.relaxation_steps
+          << ", \"kinetic_energy_per_particle\": " << init.relaxed_ke << "}";
         writer.appendEvent(0, 0.0, "prepared", d.str());
     }
     const auto shear_start = Clock::now();
     sim.setup(true);
     ShearLoop loop(sim, writer, params, hooks, report);
     loop.record(true);
-    writer.appendEvent(0, 0.0, "shear-started", "{\"shear_rate\": " + formatValue(params.shear_rate) + "}");
+    writer.appendEvent(0, 0.0, "shear-started",
+                       "{\"shear_rate\": " + formatValue(params.shear_rate) + "}");
     loop.checkpoint();
     writer.commit();
     report.shear_wall_seconds = secondsSince(shear_start);
@@ -327,7 +344,8 @@ RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool ov
     return report;
 }
 
-RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta, const RunHooks& hooks) {
+RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
+                     const RunHooks& hooks) {
     const auto t0 = Clock::now();
     RunReport report;
     Checkpoint cp;
@@ -335,17 +353,19 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
     {
         RunFileReader file(request.file);
         count = file.checkpointCount();
-        if (count == 0) throw std::runtime_error(request.file + ": holds no checkpoint to restart from");
+        if (count == 0)
+            throw std::runtime_error(request.file + ": holds no checkpoint to restart from");
         index = request.checkpoint.value_or(count - 1);
         if (index >= count)
-            throw std::runtime_error(request.file + ": checkpoint " + std::to_string(index) + " does not exist (file has " +
-                                     std::to_string(count) + ")");
+            throw std::runtime_error(request.file + ": checkpoint " + std::to_string(index) +
+                                     " does not exist (file has " + std::to_string(count) + ")");
         cp = file.checkpoint(index);
     }
     const bool branch = !request.out.empty() && request.out != request.file;
     if (index + 1 < count && !branch)
-        throw std::runtime_error(request.file + ": checkpoint " + std::to_string(index) + " is not the last (" +
-                                 std::to_string(count - 1) + "); continue from it into a new file with --out");
+        throw std::runtime_error(request.file + ": checkpoint " + std::to_string(index) +
+                                 " is not the last (" + std::to_string(count - 1) +
+                                 "); continue from it into a new file with --out");
 
     RunParameters params = cp.parameters;
     std::vector<std::string> changes;
@@ -355,21 +375,25 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
         RunParameters probe = params;
         setParameter(probe, {key, value});
         const auto before = physicsParameters(params), after = physicsParameters(probe);
-        auto it = std::find_if(before.begin(), before.end(), [&](const NamedParameter& n) { return n.name == key; });
+        auto it = std::find_if(before.begin(), before.end(),
+                               [&](const NamedParameter& n) { return n.name == key; });
         const ParameterValue old_value = it->value;
         const ParameterValue new_value =
-            std::find_if(after.begin(), after.end(), [&](const NamedParameter& n) { return n.name == key; })->value;
+            std::find_if(after.begin(), after.end(), [&](const NamedParameter& n) {
+                return n.name == key;
+            })->value;
         if (old_value == new_value) continue;
         const ChangeRule rule = changeRule(key);
         if (rule == ChangeRule::Fixed)
             throw std::runtime_error(key + " is " + formatValue(old_value) + " in " + request.file +
                                      " and cannot change within a run (start a new run)");
         if (rule == ChangeRule::Recorded && !request.record_changes)
-            throw std::runtime_error(key + " differs from the run's " + formatValue(old_value) + " (given " +
-                                     formatValue(new_value) + "): pass --change to record it as a parameter change");
+            throw std::runtime_error(key + " differs from the run's " + formatValue(old_value) +
+                                     " (given " + formatValue(new_value) +
+                                     "): pass --change to record it as a parameter change");
         params = probe;
-        changes.push_back("{\"key\": " + quoted(key) + ", \"from\": " + jsonValue(old_value) + ", \"to\": " +
-                          jsonValue(new_value) + ", \"affects_trajectory\": " +
+        changes.push_back("{\"key\": " + quoted(key) + ", \"from\": " + jsonValue(old_value) +
+                          ", \"to\": " + jsonValue(new_value) + ", \"affects_trajectory\": " +
                           (rule == ChangeRule::Recorded ? "true" : "false") + "}");
     }
     params.threads = request.threads;
@@ -390,7 +414,8 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
 
     Simulation sim = restore(cp, params, box);
     const bool physics_changed = !samePhysics(params, cp.parameters);
-    if (physics_changed) sim.setup(false); // forces of the new law at the restart state, as LAMMPS's run set-up
+    if (physics_changed)
+        sim.setup(false); // forces of the new law at the restart state, as LAMMPS's run set-up
     report.kernel = sim.forceField().kernelName();
     warnAboutTimeStep(sim, params, hooks, report);
 
@@ -398,18 +423,23 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
     if (branch) {
         writer.emplace(request.out, params, meta, sim);
         writer->appendEvent(cp.step, cp.time, "created",
-                            "{\"branched_from\": " + quoted(request.file) + ", \"checkpoint\": " + std::to_string(index) +
-                                ", \"parameters\": " + quoted(parametersToText(params)) + ", \"version\": " +
-                                quoted(meta.creator_version) + ", \"build_type\": " + quoted(meta.build_type) +
+                            "{\"branched_from\": " + quoted(request.file) +
+                                ", \"checkpoint\": " + std::to_string(index) +
+                                ", \"parameters\": " + quoted(parametersToText(params)) +
+                                ", \"version\": " + quoted(meta.creator_version) +
+                                ", \"build_type\": " + quoted(meta.build_type) +
                                 ", \"host\": " + quoted(hostName()) + "}");
     } else {
         writer.emplace(RunFileWriter::append(request.file));
     }
     writer->appendEvent(cp.step, cp.time, "restarted",
-                        "{\"checkpoint\": " + std::to_string(index) + ", \"step\": " + std::to_string(cp.step) +
-                            ", \"version\": " + quoted(meta.creator_version) + ", \"build_type\": " +
-                            quoted(meta.build_type) + ", \"host\": " + quoted(hostName()) + "}");
-    for (const std::string& c : changes) writer->appendEvent(cp.step, cp.time, "parameter-changed", c);
+                        "{\"checkpoint\": " + std::to_string(index) +
+                            ", \"step\": " + std::to_string(cp.step) +
+                            ", \"version\": " + quoted(meta.creator_version) +
+                            ", \"build_type\": " + quoted(meta.build_type) +
+                            ", \"host\": " + quoted(hostName()) + "}");
+    for (const std::string& c : changes)
+        writer->appendEvent(cp.step, cp.time, "parameter-changed", c);
     ShearLoop loop(sim, *writer, params, hooks, report);
     loop.setLastCheckpointStep(cp.step);
     if (physics_changed || branch) {
@@ -436,16 +466,19 @@ std::vector<VerifiedSegment> verifyRun(const std::string& path) {
         box.setStep(from.step);
         Simulation sim = restore(from, to.parameters, box);
         if (!samePhysics(to.parameters, from.parameters)) sim.setup(false);
-        while (sim.stepCount() < to.step) sim.step(false);
+        while (sim.stepCount() < to.step)
+            sim.step(false);
         const Particles& a = sim.particles();
         const Particles& b = to.particles;
-        auto compare = [&](const char* name, const std::vector<double>& x, const std::vector<double>& y) {
+        auto compare = [&](const char* name, const std::vector<double>& x,
+                           const std::vector<double>& y) {
             if (!seg.difference.empty()) return;
             for (std::size_t i = 0; i < x.size(); ++i)
                 if (std::memcmp(&x[i], &y[i], sizeof(double)) != 0) {
                     std::ostringstream m;
                     m.precision(17);
-                    m << name << " of particle id " << a.id[i] << ": replay " << x[i] << ", stored " << y[i];
+                    m << name << " of particle id " << a.id[i] << ": replay " << x[i] << ", stored "
+                      << y[i];
                     seg.difference = m.str();
                     return;
                 }
@@ -468,8 +501,8 @@ std::vector<VerifiedSegment> verifyRun(const std::string& path) {
                     if (h[q].id_i != to.contacts[q].id_i || h[q].id_j != to.contacts[q].id_j ||
                         std::memcmp(&h[q].sx, &to.contacts[q].sx, sizeof(double)) != 0 ||
                         std::memcmp(&h[q].sy, &to.contacts[q].sy, sizeof(double)) != 0) {
-                        seg.difference = "tangential spring of pair (" + std::to_string(h[q].id_i) + ", " +
-                                         std::to_string(h[q].id_j) + ")";
+                        seg.difference = "tangential spring of pair (" + std::to_string(h[q].id_i) +
+                                         ", " + std::to_string(h[q].id_j) + ")";
                         break;
                     }
             }

@@ -17,8 +17,8 @@
 namespace dem {
 
 struct ContactTime {
-    double seconds = 0.0;  ///< duration of a binary collision of the lightest pair [sqrt(m0/kn)]
-    double steps = 0.0;    ///< the same in time steps
+    double seconds = 0.0; ///< duration of a binary collision of the lightest pair [sqrt(m0/kn)]
+    double steps = 0.0;   ///< the same in time steps
 };
 /// Linear spring-dashpot contact time pi / sqrt(kn/m_red - gamma_n^2/4) of the lightest pair.
 ContactTime lightestPairContactTime(const Particles& p, const ContactParameters& c, double dt);
@@ -33,13 +33,13 @@ enum class StopReason { Done, AlreadyComplete, Signal };
 
 struct RunReport {
     StopReason stop = StopReason::Done;
-    int signal = 0;                   ///< the signal that stopped the run
-    std::int64_t steps_done = 0;      ///< shear step at the end of the invocation
-    std::int64_t steps_run = 0;       ///< steps this invocation integrated
+    int signal = 0;              ///< the signal that stopped the run
+    std::int64_t steps_done = 0; ///< shear step at the end of the invocation
+    std::int64_t steps_run = 0;  ///< steps this invocation integrated
     std::int64_t relaxation_steps = 0;
     double relaxed_kinetic_energy = 0.0;
-    double wall_seconds = 0.0;        ///< whole invocation
-    double shear_wall_seconds = 0.0;  ///< set-up forces and shear steps only
+    double wall_seconds = 0.0;       ///< whole invocation
+    double shear_wall_seconds = 0.0; ///< set-up forces and shear steps only
     std::int64_t neighbor_builds = 0;
     std::int64_t checkpoints_written = 0;
     std::string kernel;
@@ -68,18 +68,19 @@ struct RestartRequest {
     std::optional<std::size_t> checkpoint;     ///< default: the last one
     std::map<std::string, ParameterValue> set; ///< keys given on the command line
     bool record_changes = false;               ///< allow physics changes, recorded as events
-    std::string out;                           ///< continue into this new file (needed before the last checkpoint)
+    std::string out; ///< continue into this new file (needed before the last checkpoint)
     int threads = 1;
 };
 
 /// Continues a run from a checkpoint to its (possibly new) target, appending to the same file.
-RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta, const RunHooks& hooks = {});
+RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
+                     const RunHooks& hooks = {});
 
 struct VerifiedSegment {
-    std::size_t from = 0, to = 0;          ///< checkpoint indices
+    std::size_t from = 0, to = 0; ///< checkpoint indices
     std::int64_t from_step = 0, to_step = 0;
     bool identical = false;
-    std::string difference;                ///< what differed first, when not identical
+    std::string difference; ///< what differed first, when not identical
 };
 /// Replays every segment between consecutive checkpoints and compares the stored state bit for bit.
 std::vector<VerifiedSegment> verifyRun(const std::string& file);

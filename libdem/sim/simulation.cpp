@@ -3,8 +3,8 @@
 #include "libdem/integrate/velocity_verlet.hpp"
 
 #include <algorithm>
-#include <sstream>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -12,7 +12,9 @@ namespace dem {
 namespace {
 
 Particles validated(Particles p) {
-    if (p.size() < 2) throw std::invalid_argument("N = " + std::to_string(p.size()) + ": need at least 2 particles");
+    if (p.size() < 2)
+        throw std::invalid_argument("N = " + std::to_string(p.size()) +
+                                    ": need at least 2 particles");
     for (std::size_t i = 0; i < p.size(); ++i) {
         const std::string who = "particle id " + std::to_string(p.id[i]);
         if (!(p.radius[i] > 0.0) || !std::isfinite(p.radius[i]))
@@ -20,7 +22,8 @@ Particles validated(Particles p) {
         if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i]))
             throw std::invalid_argument(who + ": mass must be positive and finite");
         for (double v : {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i]})
-            if (!std::isfinite(v)) throw std::invalid_argument(who + ": non-finite position or velocity");
+            if (!std::isfinite(v))
+                throw std::invalid_argument(who + ": non-finite position or velocity");
         if (i > 0 && p.id[i] <= p.id[i - 1])
             throw std::invalid_argument(who + ": ids must be unique and stored in ascending order");
     }
@@ -36,10 +39,10 @@ double maxRadius(const Particles& p) {
 Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactParameters& contact,
                        const SimulationSettings& settings)
     : particles_(validated(std::move(particles))), box_(box), force_field_(contact, box.dt()),
-      settings_(settings),
-      list_(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
-            force_field_.needsHistory()) {
-    profile_.bins = settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
+      settings_(settings), list_(force_field_.interactionRange(maxRadius(particles_)),
+                                 settings.skin, force_field_.needsHistory()) {
+    profile_.bins =
+        settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
     wrapIntoBox();
     list_.build(particles_, box_);
 }
@@ -48,7 +51,9 @@ void Simulation::importHistory(const std::vector<ContactRecord>& records) {
     dem::importHistory(list_, particles_, records);
 }
 
-std::vector<ContactRecord> Simulation::exportHistory() const { return dem::exportHistory(list_, particles_); }
+std::vector<ContactRecord> Simulation::exportHistory() const {
+    return dem::exportHistory(list_, particles_);
+}
 
 void Simulation::wrapIntoBox() {
     Particles& p = particles_;
@@ -103,9 +108,10 @@ void Simulation::checkFinite() const {
         if (std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i])) continue;
         std::ostringstream m;
         m.precision(6);
-        m << "step " << box_.step() << ": particle id " << p.id[i] << " has a non-finite state (x = " << p.x[i]
-          << ", y = " << p.y[i] << ", vx = " << p.vx[i] << ", vy = " << p.vy[i] << ", omega = " << p.omega[i]
-          << ", fx = " << p.fx[i] << ", fy = " << p.fy[i] << ")";
+        m << "step " << box_.step() << ": particle id " << p.id[i]
+          << " has a non-finite state (x = " << p.x[i] << ", y = " << p.y[i] << ", vx = " << p.vx[i]
+          << ", vy = " << p.vy[i] << ", omega = " << p.omega[i] << ", fx = " << p.fx[i]
+          << ", fy = " << p.fy[i] << ")";
         throw NumericalFailure(m.str());
     }
 }
@@ -117,14 +123,16 @@ void Simulation::checkOverlap() const {
     m.precision(4);
     m << "step " << box_.step() << ": particles id " << observables_.max_overlap_id_i << " and "
       << observables_.max_overlap_id_j << " overlap by " << observables_.max_overlap_fraction
-      << " of their contact distance (guard: " << limit << "; dt too large, or kn too soft for the load?)";
+      << " of their contact distance (guard: " << limit
+      << "; dt too large, or kn too soft for the load?)";
     throw NumericalFailure(m.str());
 }
 
 double Simulation::kineticEnergyPerParticle() const {
     const Particles& p = particles_;
     double ke = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) ke += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        ke += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
     return ke / static_cast<double>(p.size());
 }
 

@@ -17,9 +17,9 @@
 namespace dem {
 
 struct SimulationSettings {
-    double skin = 0.3;     ///< Verlet skin [d0]
-    int profile_bins = 0;  ///< bins of V_x(y) for the kinetic stress; 0 = about 2 d0 wide
-    double drag = 0.0;     ///< extra viscous force -drag * v (preparation only, as LAMMPS fix viscous)
+    double skin = 0.3;    ///< Verlet skin [d0]
+    int profile_bins = 0; ///< bins of V_x(y) for the kinetic stress; 0 = about 2 d0 wide
+    double drag = 0.0; ///< extra viscous force -drag * v (preparation only, as LAMMPS fix viscous)
     /// Guard: a sampled overlap (d_ij - r) / d_ij above this stops the run (0: no limit).
     double max_overlap_fraction = 0.6;
 };
@@ -61,7 +61,9 @@ public:
     /// Observables of the last sampled evaluation.
     const Observables& observables() const { return observables_; }
     /// p_i^(c) of the last sampled evaluation, by storage index (= ascending id).
-    std::vector<double> particlePressure() const { return dem::particlePressure(particles_, virials_); }
+    std::vector<double> particlePressure() const {
+        return dem::particlePressure(particles_, virials_);
+    }
     double kineticEnergyPerParticle() const;
     void setDrag(double drag) { settings_.drag = drag; }
 

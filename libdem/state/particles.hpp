@@ -37,6 +37,8 @@ struct Particles {
 };
 
 /// Disk moment of inertia I = m d^2 / 8 = m r^2 / 2 (paper, below eq. eom_rot).
-inline double diskInertia(double mass, double radius) { return 0.5 * mass * radius * radius; }
+inline double diskInertia(double mass, double radius) {
+    return 0.5 * mass * radius * radius;
+}
 
 } // namespace dem

@@ -20,7 +20,8 @@ constexpr double kRatio = 1.4;
 
 /// Random placement at packing fraction phi (strong initial overlaps) with random velocities and
 /// spins; the velocities have zero total momentum up to round-off.
-dem::Particles randomState(int n, double phi, std::uint64_t seed, double v_scale, double& box_length) {
+dem::Particles randomState(int n, double phi, std::uint64_t seed, double v_scale,
+                           double& box_length) {
     box_length = dem::boxLengthFor(n, phi, kRatio);
     dem::Particles p = dem::placeRandomly(n, box_length, kRatio, seed);
     std::mt19937_64 rng(seed + 1000);
@@ -53,7 +54,8 @@ Momentum momentum(const dem::Particles& p) {
     return s;
 }
 
-/// Kinetic (translational + rotational) plus elastic energy sum_{i<j} kn (d_ij - r)^2 / 2 by brute force.
+/// Kinetic (translational + rotational) plus elastic energy sum_{i<j} kn (d_ij - r)^2 / 2 by brute
+/// force.
 double totalEnergy(const dem::Simulation& sim, double kn) {
     const dem::Particles& p = sim.particles();
     long double e = 0.0L;
@@ -77,7 +79,8 @@ const dem::ContactParameters kElastic = demtest::contactParameters(1.0, 1.0, 0.0
 TEST(UnitConservation, MomentumWithFrictionDampingAndAttraction) {
     double L = 0.0;
     const dem::Particles initial = randomState(200, 0.8, 21, 0.3, L);
-    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.0, 2.5e-3), kFull, demtest::settingsWithSkin(0.3));
+    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.0, 2.5e-3), kFull,
+                        demtest::settingsWithSkin(0.3));
     const Momentum p0 = momentum(sim.particles());
     ASSERT_LT(std::fabs(static_cast<double>(p0.x)), 1e-13);
     sim.setup(false);
@@ -95,12 +98,14 @@ TEST(UnitConservation, MomentumWithFrictionDampingAndAttraction) {
 TEST(UnitConservation, GradientMomentumUnderShear) {
     double L = 0.0;
     const dem::Particles initial = randomState(200, 0.8, 22, 0.3, L);
-    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.05, 2.5e-3), kFull, demtest::settingsWithSkin(0.3));
+    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.05, 2.5e-3), kFull,
+                        demtest::settingsWithSkin(0.3));
     const Momentum p0 = momentum(sim.particles());
     sim.setup(false);
     for (int k = 1; k <= 600; ++k) {
         sim.step(false);
-        ASSERT_NEAR(static_cast<double>(momentum(sim.particles()).y - p0.y), 0.0, 1e-13) << "step " << k;
+        ASSERT_NEAR(static_cast<double>(momentum(sim.particles()).y - p0.y), 0.0, 1e-13)
+            << "step " << k;
     }
 }
 
@@ -111,7 +116,8 @@ TEST(UnitConservation, EnergyDriftScalesWithTimeStepSquared) {
     const double t_end = 2.5;
     std::vector<double> max_error;
     for (const double dt : {4e-3, 2e-3}) {
-        dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.0, dt), kElastic, demtest::settingsWithSkin(0.3));
+        dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.0, dt), kElastic,
+                            demtest::settingsWithSkin(0.3));
         sim.setup(false);
         const double e0 = totalEnergy(sim, 1.0);
         const int steps = static_cast<int>(std::lround(t_end / dt));
@@ -131,7 +137,8 @@ TEST(UnitConservation, EnergyDriftScalesWithTimeStepSquared) {
 }
 
 /// Largest Lees-Edwards distance between matching particles of two states.
-double maxDisplacement(const dem::LeesEdwardsBox& box, const dem::Particles& a, const dem::Particles& b) {
+double maxDisplacement(const dem::LeesEdwardsBox& box, const dem::Particles& a,
+                       const dem::Particles& b) {
     double worst = 0.0;
     for (std::size_t i = 0; i < a.size(); ++i) {
         const dem::Separation s = box.separation(a.x[i], a.y[i], b.x[i], b.y[i]);
@@ -145,10 +152,12 @@ double maxDisplacement(const dem::LeesEdwardsBox& box, const dem::Particles& a, 
 double reversalError(const dem::ContactParameters& c, double rate, int steps, double& travelled) {
     double L = 0.0;
     const dem::Particles initial = randomState(200, 0.75, 24, 0.3, L);
-    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, rate, 2.5e-3), c, demtest::settingsWithSkin(0.3));
+    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, rate, 2.5e-3), c,
+                        demtest::settingsWithSkin(0.3));
     const dem::Particles start = sim.particles();
     sim.setup(false);
-    for (int k = 0; k < steps; ++k) sim.step(false);
+    for (int k = 0; k < steps; ++k)
+        sim.step(false);
     travelled = maxDisplacement(sim.box(), start, sim.particles());
     dem::Particles& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -157,7 +166,8 @@ double reversalError(const dem::ContactParameters& c, double rate, int steps, do
         p.omega[i] = -p.omega[i];
     }
     sim.box().changeShearRate(-rate);
-    for (int k = 0; k < steps; ++k) sim.step(false);
+    for (int k = 0; k < steps; ++k)
+        sim.step(false);
     return maxDisplacement(sim.box(), start, sim.particles());
 }
 
@@ -187,9 +197,11 @@ RunResult shearedRun(int threads, double perturb_x0 = 0.0) {
     double L = 0.0;
     dem::Particles initial = randomState(400, 0.8, 25, 0.2, L);
     initial.x[0] += perturb_x0;
-    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.02, 2.5e-3), kFull, demtest::settingsWithSkin(0.3));
+    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.02, 2.5e-3), kFull,
+                        demtest::settingsWithSkin(0.3));
     sim.setup(true);
-    for (int k = 1; k <= 300; ++k) sim.step(k % 50 == 0);
+    for (int k = 1; k <= 300; ++k)
+        sim.step(k % 50 == 0);
     omp_set_num_threads(saved);
     return {sim.particles(), sim.observables()};
 }
@@ -203,9 +215,9 @@ TEST(UnitConservation, BitwiseIdenticalForOneAndTwoThreads) {
     ASSERT_EQ(a.size(), b.size());
     int differing = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-        differing += a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] || a.vy[i] != b.vy[i] ||
-                     a.omega[i] != b.omega[i] || a.fx[i] != b.fx[i] || a.fy[i] != b.fy[i] ||
-                     a.torque[i] != b.torque[i];
+        differing += a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] ||
+                     a.vy[i] != b.vy[i] || a.omega[i] != b.omega[i] || a.fx[i] != b.fx[i] ||
+                     a.fy[i] != b.fy[i] || a.torque[i] != b.torque[i];
     }
     EXPECT_EQ(differing, 0) << "particles whose state differs between 1 and 2 threads";
     EXPECT_EQ(one.o.total.xy, two.o.total.xy);

@@ -53,7 +53,8 @@ inline dem::SimulationSettings settingsWithSkin(double skin, int profile_bins = 
     dem::SimulationSettings s;
     s.skin = skin;
     s.profile_bins = profile_bins;
-    // The tests probe arbitrary, unrelaxed states with deep overlaps; the run guard has its own test.
+    // The tests probe arbitrary, unrelaxed states with deep overlaps; the run guard has its own
+    // test.
     s.max_overlap_fraction = 0.0;
     return s;
 }

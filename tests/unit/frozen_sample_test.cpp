@@ -21,7 +21,8 @@ TEST(UnitFrozenSample, ReadsSchemaVersionAndLayout) {
     EXPECT_EQ(file.version().minor, 0);
     EXPECT_EQ(file.frameSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
     EXPECT_EQ(file.checkpointSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
-    EXPECT_EQ(file.observableSteps("shear_stress"), (std::vector<std::int64_t>{0, 25, 50, 75, 100, 125, 150}));
+    EXPECT_EQ(file.observableSteps("shear_stress"),
+              (std::vector<std::int64_t>{0, 25, 50, 75, 100, 125, 150}));
     const auto params = file.parameters();
     EXPECT_EQ(std::get<std::int64_t>(params.at("N")), 32);
     EXPECT_DOUBLE_EQ(std::get<double>(params.at("attraction")), 1e-3);
@@ -43,11 +44,12 @@ TEST(UnitFrozenSample, ReadsStoredValuesExactly) {
 TEST(UnitFrozenSample, ReadsEventLog) {
     dem::RunFileReader file(kSample);
     std::vector<std::string> kinds;
-    for (const dem::Event& e : file.events()) kinds.push_back(e.kind);
-    const std::vector<std::string> expected = {"created",    "prepared",   "snapshot",          "shear-started",
-                                               "checkpoint", "snapshot",   "checkpoint",        "snapshot",
-                                               "checkpoint", "stopped",    "restarted",         "parameter-changed",
-                                               "snapshot",   "checkpoint", "stopped"};
+    for (const dem::Event& e : file.events())
+        kinds.push_back(e.kind);
+    const std::vector<std::string> expected = {
+        "created",   "prepared",          "snapshot", "shear-started", "checkpoint",
+        "snapshot",  "checkpoint",        "snapshot", "checkpoint",    "stopped",
+        "restarted", "parameter-changed", "snapshot", "checkpoint",    "stopped"};
     EXPECT_EQ(kinds, expected);
 }
 
@@ -63,7 +65,8 @@ TEST(UnitFrozenSample, CheckpointRestoresAndContinues) {
     box.setStep(from.step);
     dem::Simulation sim(from.particles, box, to.parameters.contact, settings);
     sim.importHistory(from.contacts);
-    while (sim.stepCount() < to.step) sim.step(false);
+    while (sim.stepCount() < to.step)
+        sim.step(false);
     double worst = 0.0;
     for (std::size_t i = 0; i < to.particles.size(); ++i) {
         worst = std::max(worst, std::abs(sim.particles().x[i] - to.particles.x[i]));

@@ -15,11 +15,14 @@ namespace {
 
 using demtest::Disk;
 
-dem::Simulation makeSimulation(const std::vector<Disk>& disks, double box, double rate, const dem::ContactParameters& c) {
-    return dem::Simulation(demtest::makeParticles(disks), dem::LeesEdwardsBox(box, box, rate, 2.5e-3), c, {});
+dem::Simulation makeSimulation(const std::vector<Disk>& disks, double box, double rate,
+                               const dem::ContactParameters& c) {
+    return dem::Simulation(demtest::makeParticles(disks),
+                           dem::LeesEdwardsBox(box, box, rate, 2.5e-3), c, {});
 }
 
-dem::Simulation preparedSystem(int n, double phi, double attraction, double rate, std::uint64_t seed) {
+dem::Simulation preparedSystem(int n, double phi, double attraction, double rate,
+                               std::uint64_t seed) {
     dem::PreparationSettings s;
     s.n = n;
     s.phi = phi;
@@ -29,7 +32,8 @@ dem::Simulation preparedSystem(int n, double phi, double attraction, double rate
     c.attraction = attraction;
     dem::SimulationSettings settings;
     settings.max_overlap_fraction = 0.0; // the tests measure overlaps themselves
-    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, rate, s.dt), c, settings);
+    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, rate, s.dt),
+                        c, settings);
     sim.importHistory(st.history);
     sim.setup(true);
     return sim;
@@ -48,9 +52,11 @@ Extremes shear(dem::Simulation& sim, int steps, int sample_every) {
         sim.step(sample);
         if (!sample) continue;
         const dem::Observables& o = sim.observables();
-        e.finite &= std::isfinite(o.total.xy) && std::isfinite(o.kinetic_energy) && std::isfinite(o.total.pressure());
+        e.finite &= std::isfinite(o.total.xy) && std::isfinite(o.kinetic_energy) &&
+                    std::isfinite(o.total.pressure());
         e.max_overlap_fraction = std::max(e.max_overlap_fraction, o.max_overlap_fraction);
-        e.max_kinetic_energy = std::max(e.max_kinetic_energy, o.kinetic_energy / static_cast<double>(sim.particles().size()));
+        e.max_kinetic_energy = std::max(
+            e.max_kinetic_energy, o.kinetic_energy / static_cast<double>(sim.particles().size()));
     }
     return e;
 }
@@ -68,9 +74,11 @@ TEST(UnitHardCases, JammedCohesiveAtHighestRatesStaysBounded) {
         // Kinetic energy per particle bounded by a few times the affine value (rate L)^2.
         const double affine = std::pow(rate * sim.box().ly(), 2);
         EXPECT_LT(e.max_kinetic_energy, 2.0 * affine) << "rate " << rate;
-        RecordProperty("max_overlap_fraction_rate_" + std::to_string(rate), std::to_string(e.max_overlap_fraction));
-        std::printf("[ hard case ] phi 0.81, a 1e-3, rate %g: max overlap %.3f d_ij, max KE/N %.3g\n", rate,
-                    e.max_overlap_fraction, e.max_kinetic_energy);
+        RecordProperty("max_overlap_fraction_rate_" + std::to_string(rate),
+                       std::to_string(e.max_overlap_fraction));
+        std::printf(
+            "[ hard case ] phi 0.81, a 1e-3, rate %g: max overlap %.3f d_ij, max KE/N %.3g\n", rate,
+            e.max_overlap_fraction, e.max_kinetic_energy);
     }
 }
 
@@ -85,16 +93,19 @@ TEST(UnitHardCases, NearJammingRelaxationReachesCriterion) {
         s.max_steps = 600000;
         const dem::PreparedState st = dem::prepare(s, {});
         EXPECT_LT(st.kinetic_energy_per_particle, 1e-8) << "phi " << phi;
-        std::printf("[ hard case ] relaxation at phi %.2f: %lld steps\n", phi, static_cast<long long>(st.relaxation_steps));
+        std::printf("[ hard case ] relaxation at phi %.2f: %lld steps\n", phi,
+                    static_cast<long long>(st.relaxation_steps));
     }
 }
 
 // Guards: two disks placed almost on top of each other (r = 1e-9) are pushed apart finitely.
 TEST(UnitHardCases, NearlyCoincidentDisksSeparate) {
     dem::ContactParameters c;
-    dem::Simulation sim = makeSimulation({Disk{1.0, 5.0, 5.0}, Disk{1.4, 5.0 + 1e-9, 5.0}}, 20.0, 0.0, c);
+    dem::Simulation sim =
+        makeSimulation({Disk{1.0, 5.0, 5.0}, Disk{1.4, 5.0 + 1e-9, 5.0}}, 20.0, 0.0, c);
     sim.setup(false);
-    for (int k = 0; k < 4000; ++k) sim.step(false);
+    for (int k = 0; k < 4000; ++k)
+        sim.step(false);
     const auto& p = sim.particles();
     EXPECT_TRUE(std::isfinite(p.x[0]) && std::isfinite(p.vx[1]));
     EXPECT_GT(std::abs(p.x[1] - p.x[0]), 1.2); // apart: beyond d_ij = 1.2
@@ -129,10 +140,12 @@ TEST(UnitHardCases, FastHeadOnCollisionRestitution) {
     for (double v : {0.05, 0.5}) {
         dem::ContactParameters c;
         c.mu = 0.0;
-        dem::Simulation sim =
-            makeSimulation({Disk{1.0, 5.0, 5.0, v / 2, 0.0}, Disk{1.0, 6.0 + 1e-6, 5.0, -v / 2, 0.0}}, 20.0, 0.0, c);
+        dem::Simulation sim = makeSimulation(
+            {Disk{1.0, 5.0, 5.0, v / 2, 0.0}, Disk{1.0, 6.0 + 1e-6, 5.0, -v / 2, 0.0}}, 20.0, 0.0,
+            c);
         sim.setup(false);
-        for (int k = 0; k < 4000; ++k) sim.step(false);
+        for (int k = 0; k < 4000; ++k)
+            sim.step(false);
         const auto& p = sim.particles();
         const double m_red = 0.5, omega = std::sqrt(1.0 / m_red - 0.25);
         const double e = std::exp(-0.5 * M_PI / omega);
@@ -144,7 +157,8 @@ TEST(UnitHardCases, FastHeadOnCollisionRestitution) {
 TEST(UnitHardCases, GrazingContactIsFiniteAndBounded) {
     dem::ContactParameters c;
     dem::Simulation sim = makeSimulation(
-        {Disk{1.0, 5.0, 5.0, 0.0, 0.1, 3.0}, Disk{1.0, 6.0 - 1e-12, 5.0, 0.0, -0.1, -3.0}}, 20.0, 0.0, c);
+        {Disk{1.0, 5.0, 5.0, 0.0, 0.1, 3.0}, Disk{1.0, 6.0 - 1e-12, 5.0, 0.0, -0.1, -3.0}}, 20.0,
+        0.0, c);
     sim.setup(false);
     for (int k = 0; k < 50; ++k) {
         sim.step(false);
@@ -162,7 +176,8 @@ TEST(UnitHardCases, ContactMadeAndBrokenEachStepResetsHistoryExactly) {
     // Heavy disks spinning in opposite senses: v_t is fixed and the geometry does not move.
     const double big = 1e20;
     dem::Simulation sim = makeSimulation(
-        {Disk{1.0, 5.0, 5.0, 0.0, 0.0, 0.3, big}, Disk{1.0, 6.0, 5.0, 0.0, 0.0, 0.3, big}}, 20.0, 0.0, c);
+        {Disk{1.0, 5.0, 5.0, 0.0, 0.0, 0.3, big}, Disk{1.0, 6.0, 5.0, 0.0, 0.0, 0.3, big}}, 20.0,
+        0.0, c);
     sim.setup(false);
     double first_spring = -1.0;
     for (int k = 0; k < 40; ++k) {
@@ -177,19 +192,22 @@ TEST(UnitHardCases, ContactMadeAndBrokenEachStepResetsHistoryExactly) {
             ASSERT_EQ(h.size(), 1u);
             const double s = std::hypot(h[0].sx, h[0].sy);
             if (first_spring < 0) first_spring = s;
-            EXPECT_EQ(s, first_spring) << "step " << k << ": the spring remembered an earlier touch";
+            EXPECT_EQ(s, first_spring)
+                << "step " << k << ": the spring remembered an earlier touch";
         }
     }
-    EXPECT_NEAR(first_spring, 2 * 0.5 * 0.3 * 2.5e-3, 1e-15); // |v_t| dt, v_t = -(r_i w_i + r_j w_j)
+    EXPECT_NEAR(first_spring, 2 * 0.5 * 0.3 * 2.5e-3,
+                1e-15); // |v_t| dt, v_t = -(r_i w_i + r_j w_j)
 }
 
 // Guards: sgn(0) = 0 in C_tau: a contact whose torques are exactly zero counts as uncorrelated.
 TEST(UnitHardCases, TorqueSignCorrelationUsesSignOfZero) {
     dem::ContactParameters c;
     // Pair A slides (equal-sign torques); pair B rests in contact (torques exactly zero).
-    dem::Simulation sim = makeSimulation({Disk{1.0, 3.0, 3.0, 0.0, 0.0, 1.0}, Disk{1.0, 3.9, 3.0, 0.0, 0.0, 1.0},
-                                                   Disk{1.0, 10.0, 10.0}, Disk{1.0, 10.9, 10.0}},
-                                                  20.0, 0.0, c);
+    dem::Simulation sim =
+        makeSimulation({Disk{1.0, 3.0, 3.0, 0.0, 0.0, 1.0}, Disk{1.0, 3.9, 3.0, 0.0, 0.0, 1.0},
+                        Disk{1.0, 10.0, 10.0}, Disk{1.0, 10.9, 10.0}},
+                       20.0, 0.0, c);
     sim.step(true);
     const auto& p = sim.particles();
     ASSERT_NE(p.torque[0], 0.0);
@@ -199,12 +217,14 @@ TEST(UnitHardCases, TorqueSignCorrelationUsesSignOfZero) {
     EXPECT_EQ(sim.observables().torque_sign_correlation, 0.5); // (1 + 1 + 0 + 0) / 4 list entries
 }
 
-// Guards: Coulomb slip exactly at the threshold: kt|s| == mu|F_n| is not truncated, one ulp more is.
+// Guards: Coulomb slip exactly at the threshold: kt|s| == mu|F_n| is not truncated, one ulp more
+// is.
 TEST(UnitHardCases, CoulombCapExactlyAtThreshold) {
     dem::ContactParameters c;
     c.gamma_n = 0.0;
     auto springAfterSetup = [&](double spring) {
-        dem::Simulation sim = makeSimulation({Disk{1.0, 5.0, 5.0}, Disk{1.0, 5.9375, 5.0}}, 20.0, 0.0, c);
+        dem::Simulation sim =
+            makeSimulation({Disk{1.0, 5.0, 5.0}, Disk{1.0, 5.9375, 5.0}}, 20.0, 0.0, c);
         sim.importHistory({{1, 2, 0.0, spring}});
         sim.setup(false); // evaluates the spring without advancing it
         return std::make_pair(sim.exportHistory().at(0).sy, sim.particles().fy[0]);
@@ -230,9 +250,11 @@ TEST(UnitHardCases, OffsetAndStrainExactAfterOneHundredMillionSteps) {
     dem::LeesEdwardsBox box(l, l, rate, dt);
     const std::int64_t start = 100000000;
     box.setStep(start);
-    dem::Simulation sim(demtest::makeParticles({Disk{1.0, 5.0, 0.3, 0.2, 0.0}, Disk{1.0, 5.5, 19.6}}), box, c, {});
+    dem::Simulation sim(
+        demtest::makeParticles({Disk{1.0, 5.0, 0.3, 0.2, 0.0}, Disk{1.0, 5.5, 19.6}}), box, c, {});
     sim.setup(false);
-    for (int k = 0; k < 200; ++k) sim.step(false);
+    for (int k = 0; k < 200; ++k)
+        sim.step(false);
     const std::int64_t step = start + 200;
     EXPECT_EQ(sim.stepCount(), step);
     const double strain = rate * dt * static_cast<double>(step);
@@ -241,7 +263,8 @@ TEST(UnitHardCases, OffsetAndStrainExactAfterOneHundredMillionSteps) {
     EXPECT_NEAR(sim.box().offset(), offset, 1e-9);
     EXPECT_GE(sim.box().offset(), 0.0);
     EXPECT_LT(sim.box().offset(), l);
-    for (double v : sim.particles().x) EXPECT_TRUE(std::isfinite(v));
+    for (double v : sim.particles().x)
+        EXPECT_TRUE(std::isfinite(v));
 }
 
 // Guards: a non-finite value stops the step with a diagnosis naming the particle.
@@ -265,14 +288,17 @@ TEST(UnitHardCases, GuardStopsExcessiveOverlap) {
     c.kn = 1e-3; // far too soft for the impact speed
     dem::SimulationSettings settings;
     settings.max_overlap_fraction = 0.5;
-    dem::Simulation sim(demtest::makeParticles({Disk{1.0, 5.0, 5.0, 1.0, 0.0}, Disk{1.0, 6.01, 5.0, -1.0, 0.0}}),
-                        dem::LeesEdwardsBox(20.0, 20.0, 0.0, 2.5e-3), c, settings);
+    dem::Simulation sim(
+        demtest::makeParticles({Disk{1.0, 5.0, 5.0, 1.0, 0.0}, Disk{1.0, 6.01, 5.0, -1.0, 0.0}}),
+        dem::LeesEdwardsBox(20.0, 20.0, 0.0, 2.5e-3), c, settings);
     sim.setup(false);
     try {
-        for (int k = 0; k < 2000; ++k) sim.step(true);
+        for (int k = 0; k < 2000; ++k)
+            sim.step(true);
         FAIL() << "an overlap beyond half the contact distance passed";
     } catch (const dem::NumericalFailure& e) {
-        EXPECT_NE(std::string(e.what()).find("particles id 1 and 2"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("particles id 1 and 2"), std::string::npos)
+            << e.what();
     }
 }
 

@@ -19,11 +19,12 @@ using demtest::Disk;
 
 /// Independent Lees-Edwards image search: the y image nearest in y (which fixes the x shift by
 /// the offset), then the periodic x image nearest in x.
-dem::Separation bruteForceSeparation(const dem::LeesEdwardsBox& box, double xi, double yi, double xj,
-                                     double yj) {
+dem::Separation bruteForceSeparation(const dem::LeesEdwardsBox& box, double xi, double yi,
+                                     double xj, double yj) {
     int best_ky = 0;
     for (int ky = -1; ky <= 1; ++ky)
-        if (std::fabs(yi - (yj + ky * box.ly())) < std::fabs(yi - (yj + best_ky * box.ly()))) best_ky = ky;
+        if (std::fabs(yi - (yj + ky * box.ly())) < std::fabs(yi - (yj + best_ky * box.ly())))
+            best_ky = ky;
     dem::Separation best{0.0, yi - (yj + best_ky * box.ly()), best_ky * box.shearRate() * box.ly()};
     double best_abs = std::numeric_limits<double>::infinity();
     for (int kx = -3; kx <= 3; ++kx) {
@@ -101,7 +102,8 @@ TEST(UnitLeesEdwards, SeparationIsExactlyAntisymmetric) {
     }
 }
 
-// Guards wrap(): crossing y moves x by the offset and vx by the shear velocity, x folds periodically.
+// Guards wrap(): crossing y moves x by the offset and vx by the shear velocity, x folds
+// periodically.
 TEST(UnitLeesEdwards, WrapAcrossYShiftsByOffsetAndShearVelocity) {
     const double lx = 10.0, ly = 8.0, rate = 0.05;
     dem::LeesEdwardsBox box(lx, ly, rate, 0.01);
@@ -149,8 +151,10 @@ TEST(UnitLeesEdwards, WrapFromUpperEdgeLandsInsideCell) {
     EXPECT_LT(y, yhi);
 
     // The same through a simulation: its constructor wraps every particle into the box.
-    const std::vector<Disk> disks = {{1.0, 2.0, yhi, 0.0, 0.0, 0.0}, {1.0, 6.0, 5.0, 0.0, 0.0, 0.0}};
-    dem::Simulation sim(demtest::makeParticles(disks), box, demtest::contactParameters(1.0, 1.0, 0.0, 0.0, 0.0),
+    const std::vector<Disk> disks = {{1.0, 2.0, yhi, 0.0, 0.0, 0.0},
+                                     {1.0, 6.0, 5.0, 0.0, 0.0, 0.0}};
+    dem::Simulation sim(demtest::makeParticles(disks), box,
+                        demtest::contactParameters(1.0, 1.0, 0.0, 0.0, 0.0),
                         demtest::settingsWithSkin(0.3));
     EXPECT_GE(sim.particles().y[0], box.ylo()) << std::hexfloat << "y = " << sim.particles().y[0];
 }
@@ -169,7 +173,8 @@ TEST(UnitLeesEdwards, WrapResultStaysInsideHalfOpenCell) {
         box.setStep(static_cast<std::int64_t>(1e6 * u(rng)));
         const double xhi = xlo + lx, yhi = ylo + ly;
         const double xs[] = {xlo, xhi, std::nextafter(xlo, -1e9), xlo + 0.5 * lx};
-        const double ys[] = {ylo, yhi, std::nextafter(yhi, 1e9), std::nextafter(ylo, -1e9), -1e-300 + ylo};
+        const double ys[] = {ylo, yhi, std::nextafter(yhi, 1e9), std::nextafter(ylo, -1e9),
+                             -1e-300 + ylo};
         for (double x0 : xs) {
             for (double y0 : ys) {
                 double x = x0, y = y0, vx = 0.0;
@@ -179,9 +184,9 @@ TEST(UnitLeesEdwards, WrapResultStaysInsideHalfOpenCell) {
                 y_failures += !inside_y;
                 const bool inside = inside_x && inside_y;
                 if (!inside && ++failures <= 5) {
-                    ADD_FAILURE() << std::hexfloat << "box [" << xlo << ", " << xhi << ") x [" << ylo << ", "
-                                  << yhi << "): (" << x0 << ", " << y0 << ") wrapped to (" << x << ", " << y
-                                  << ")";
+                    ADD_FAILURE() << std::hexfloat << "box [" << xlo << ", " << xhi << ") x ["
+                                  << ylo << ", " << yhi << "): (" << x0 << ", " << y0
+                                  << ") wrapped to (" << x << ", " << y << ")";
                 }
             }
         }
@@ -201,7 +206,8 @@ TEST(UnitLeesEdwards, OffsetWrapsAndStrainAccumulates) {
         EXPECT_TRUE(demtest::closeRel(box.strain(), rate * dt * 1e8, 1e-12)) << box.strain();
         EXPECT_GE(box.offset(), 0.0);
         EXPECT_LT(box.offset(), lx);
-        const long double unwrapped = static_cast<long double>(rate) * ly * dt * static_cast<long double>(step);
+        const long double unwrapped =
+            static_cast<long double>(rate) * ly * dt * static_cast<long double>(step);
         long double expected = std::fmod(unwrapped, static_cast<long double>(lx));
         if (expected < 0) expected += lx;
         EXPECT_NEAR(box.offset(), static_cast<double>(expected), 1e-9);
@@ -243,8 +249,8 @@ TEST(UnitLeesEdwards, ShearRateChangeKeepsOffsetContinuous) {
     EXPECT_EQ(box.shearVelocity(), -2e-3 * ly);
 }
 
-/// The same sliding pair of unit disks under shear, either straddling the y boundary (one disk about
-/// to cross it) or placed in the middle of the box with the image velocity given explicitly.
+/// The same sliding pair of unit disks under shear, either straddling the y boundary (one disk
+/// about to cross it) or placed in the middle of the box with the image velocity given explicitly.
 struct ShearedPair {
     static constexpr double kL = 20.0;
     static constexpr double kRate = 0.01;
@@ -259,19 +265,22 @@ struct ShearedPair {
     static dem::Simulation make(bool across_boundary) {
         const dem::LeesEdwardsBox b = box();
         const double vy = 0.3;
-        // i just below the top, j just above the bottom: j's image above sits at (x_i + 0.7, y_i + 0.6).
+        // i just below the top, j just above the bottom: j's image above sits at (x_i + 0.7, y_i +
+        // 0.6).
         const double xi = 6.0, yi = kL - 0.05;
         const double xj_image = xi + 0.7, yj_image = yi + 0.6;
         const double vxj = -0.05;
         std::vector<Disk> disks;
         if (across_boundary) {
-            disks = {{1.0, xi, yi, 0.0, vy, 0.0}, {1.0, xj_image - b.offset(), yj_image - kL, vxj, vy, 0.0}};
+            disks = {{1.0, xi, yi, 0.0, vy, 0.0},
+                     {1.0, xj_image - b.offset(), yj_image - kL, vxj, vy, 0.0}};
         } else {
             const double shift = 0.5 * kL;
             disks = {{1.0, xi, yi - shift, 0.0, vy, 0.0},
                      {1.0, xj_image, yj_image - shift, vxj + kRate * kL, vy, 0.0}};
         }
-        return dem::Simulation(demtest::makeParticles(disks), b, demtest::contactParameters(1.0, 1.0, 0.5, 0.2, 0.0),
+        return dem::Simulation(demtest::makeParticles(disks), b,
+                               demtest::contactParameters(1.0, 1.0, 0.5, 0.2, 0.0),
                                demtest::settingsWithSkin(0.3));
     }
 };
@@ -311,7 +320,8 @@ TEST(UnitLeesEdwards, ContactAcrossBoundaryMatchesBulkPairAndKeepsHistory) {
     EXPECT_LT(crossing_step, 250);
     // After the crossing, particle 0 lives at the bottom and carries vx shifted by -rate Ly.
     EXPECT_LT(edge.particles().y[0], 1.0);
-    EXPECT_NEAR(edge.particles().vx[0] - bulk.particles().vx[0], -ShearedPair::kRate * ShearedPair::kL, 1e-12);
+    EXPECT_NEAR(edge.particles().vx[0] - bulk.particles().vx[0],
+                -ShearedPair::kRate * ShearedPair::kL, 1e-12);
     EXPECT_FALSE(edge.exportHistory().empty());
 }
 

@@ -44,13 +44,28 @@ dem::Particles randomParticles(int n, const BoxSpec& b, std::uint64_t seed) {
         double x = b.xlo + u(rng) * b.lx;
         double y = b.ylo + u(rng) * b.ly;
         switch (i % 20) {
-        case 0: y = b.ylo + 0.3 * u(rng); break;
-        case 1: y = yhi - 0.3 * u(rng); break;
-        case 2: x = b.xlo + 0.3 * u(rng); break;
-        case 3: x = xhi - 0.3 * u(rng); break;
-        case 4: x = b.xlo; y = std::nextafter(yhi, b.ylo); break;
-        case 5: x = std::nextafter(xhi, b.xlo); y = b.ylo; break;
-        default: break;
+        case 0:
+            y = b.ylo + 0.3 * u(rng);
+            break;
+        case 1:
+            y = yhi - 0.3 * u(rng);
+            break;
+        case 2:
+            x = b.xlo + 0.3 * u(rng);
+            break;
+        case 3:
+            x = xhi - 0.3 * u(rng);
+            break;
+        case 4:
+            x = b.xlo;
+            y = std::nextafter(yhi, b.ylo);
+            break;
+        case 5:
+            x = std::nextafter(xhi, b.xlo);
+            y = b.ylo;
+            break;
+        default:
+            break;
         }
         if (x >= xhi) x = std::nextafter(xhi, b.xlo);
         if (y >= yhi) y = std::nextafter(yhi, b.ylo);
@@ -73,12 +88,13 @@ double minimumImageDistance(const dem::LeesEdwardsBox& box, const dem::Particles
     return best;
 }
 
-std::vector<std::vector<std::uint32_t>> bruteForceRows(const dem::LeesEdwardsBox& box, const dem::Particles& p,
-                                                       double range) {
+std::vector<std::vector<std::uint32_t>> bruteForceRows(const dem::LeesEdwardsBox& box,
+                                                       const dem::Particles& p, double range) {
     std::vector<std::vector<std::uint32_t>> rows(p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::size_t j = 0; j < p.size(); ++j)
-            if (j != i && minimumImageDistance(box, p, i, j) < range) rows[i].push_back(static_cast<std::uint32_t>(j));
+            if (j != i && minimumImageDistance(box, p, i, j) < range)
+                rows[i].push_back(static_cast<std::uint32_t>(j));
     return rows;
 }
 
@@ -87,13 +103,15 @@ std::vector<std::uint32_t> rowOf(const dem::NeighborList& list, std::size_t i) {
 }
 
 /// Asserts the list is exactly the brute-force set, rows strictly ascending, and symmetric.
-void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& box, const dem::Particles& p) {
+void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& box,
+                     const dem::Particles& p) {
     ASSERT_EQ(list.particleCount(), p.size());
     const auto expected = bruteForceRows(box, p, list.listRange());
     std::size_t total = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const std::vector<std::uint32_t> row = rowOf(list, i);
-        ASSERT_EQ(row, expected[i]) << "row of particle " << i << " at (" << p.x[i] << ", " << p.y[i] << ")";
+        ASSERT_EQ(row, expected[i])
+            << "row of particle " << i << " at (" << p.x[i] << ", " << p.y[i] << ")";
         ASSERT_TRUE(std::adjacent_find(row.begin(), row.end(), std::greater_equal<>()) == row.end())
             << "row " << i << " not strictly ascending";
         for (std::uint32_t j : row) {
@@ -119,11 +137,13 @@ TEST(UnitNeighborList, MatchesBruteForceOnShearedBoxes) {
     int configurations = 0;
     for (const BoxSpec& b : boxes) {
         const int n = b.lx * b.ly > 100.0 ? 400 : 30;
-        const std::vector<double> offsets = {0.0, 1e-13, 0.37 * b.lx, 0.5 * b.lx, b.lx - 0.2, b.lx - 1e-12};
+        const std::vector<double> offsets = {0.0,        1e-13,      0.37 * b.lx,
+                                             0.5 * b.lx, b.lx - 0.2, b.lx - 1e-12};
         for (const double offset : offsets) {
             for (const std::uint64_t seed : {1u, 2u, 3u}) {
-                SCOPED_TRACE(testing::Message() << "box " << b.lx << " x " << b.ly << " at (" << b.xlo << ", "
-                                                << b.ylo << "), offset " << offset << ", seed " << seed);
+                SCOPED_TRACE(testing::Message()
+                             << "box " << b.lx << " x " << b.ly << " at (" << b.xlo << ", " << b.ylo
+                             << "), offset " << offset << ", seed " << seed);
                 dem::LeesEdwardsBox box(b.lx, b.ly, 0.01, 1e-3);
                 box.setOrigin(b.xlo, b.ylo);
                 box.setReference(0, offset, 0.0);
@@ -185,7 +205,9 @@ TEST(UnitNeighborList, RebuildCarriesHistoryOfSurvivingPairs) {
     ASSERT_EQ(list.history().sx.size(), list.entryCount());
 
     // Tag every slot with a value unique to its (i, j).
-    auto tag = [](std::size_t i, std::uint32_t j) { return 1.0 + static_cast<double>(i) * 1000.0 + j; };
+    auto tag = [](std::size_t i, std::uint32_t j) {
+        return 1.0 + static_cast<double>(i) * 1000.0 + j;
+    };
     std::map<std::pair<std::size_t, std::uint32_t>, double> before;
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::uint32_t s = list.rowBegin(i); s < list.rowEnd(i); ++s) {

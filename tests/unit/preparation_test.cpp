@@ -17,7 +17,8 @@ TEST(UnitPreparation, BoxLengthGivesPackingFraction) {
     EXPECT_NEAR(area / (l * l), 0.8, 1e-14);
     const dem::Particles p = dem::placeRandomly(1000, l, 1.4, 3);
     double covered = 0.0;
-    for (double r : p.radius) covered += std::numbers::pi * r * r;
+    for (double r : p.radius)
+        covered += std::numbers::pi * r * r;
     EXPECT_NEAR(covered / (l * l), 0.8, 1e-12);
     EXPECT_EQ(p.type.front(), 1);
     EXPECT_EQ(p.type.back(), 2);
@@ -43,7 +44,8 @@ TEST(UnitPreparation, RelaxesToMechanicalEquilibrium) {
     // Forces of the relaxed state (without drag, without attraction) nearly balance.
     dem::ContactParameters repulsive = c;
     repulsive.attraction = 0.0;
-    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, 0.0, s.dt), repulsive, {});
+    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, 0.0, s.dt),
+                        repulsive, {});
     sim.importHistory(st.history);
     sim.setup(true);
     double worst = 0.0;

@@ -33,13 +33,13 @@ dem::Simulation makeSlidingPair(const dem::ContactParameters& c, double r = kR, 
         {kDi, xi, yi, vn * kNx, vn * kNy, kWi, kHeavy},
         {kDj, xi - r * kNx, yi - r * kNy, 0.0, 0.0, kWj, kHeavy},
     };
-    return dem::Simulation(demtest::makeParticles(disks), dem::LeesEdwardsBox(20.0, 20.0, 0.0, kDt), c,
-                           demtest::settingsWithSkin(0.3));
+    return dem::Simulation(demtest::makeParticles(disks), dem::LeesEdwardsBox(20.0, 20.0, 0.0, kDt),
+                           c, demtest::settingsWithSkin(0.3));
 }
 
 struct ContactForces {
-    double fn;  ///< force on i along n_ij (positive: repulsive)
-    double ft;  ///< force on i along t_ij = z x n_ij
+    double fn; ///< force on i along n_ij (positive: repulsive)
+    double ft; ///< force on i along t_ij = z x n_ij
     double nx, ny, r;
 };
 
@@ -75,10 +75,12 @@ TEST(UnitTangentialHistory, LoadsLinearlyThenCapsAtCoulombLimit) {
         // v_t = -(r_i w_i + r_j w_j) t, so the spring force on i points along +t.
         const double loading = kt * kVt * kDt * k;
         if (loading < cap * (1.0 - 1e-9)) {
-            EXPECT_TRUE(demtest::closeRel(f.ft, loading, 1e-10)) << "step " << k << ": " << f.ft << " vs " << loading;
+            EXPECT_TRUE(demtest::closeRel(f.ft, loading, 1e-10))
+                << "step " << k << ": " << f.ft << " vs " << loading;
         } else {
             reached_cap = true;
-            EXPECT_TRUE(demtest::closeRel(f.ft, cap, 1e-12)) << "step " << k << ": " << f.ft << " vs cap " << cap;
+            EXPECT_TRUE(demtest::closeRel(f.ft, cap, 1e-12))
+                << "step " << k << ": " << f.ft << " vs cap " << cap;
         }
     }
     EXPECT_TRUE(reached_cap);
@@ -89,7 +91,8 @@ TEST(UnitTangentialHistory, ReversalUnloadsTruncatedSpringImmediately) {
     const double kt = 1.0, mu = 0.5;
     dem::Simulation sim = makeSlidingPair(frictional(kt, mu));
     sim.setup(false);
-    for (int k = 0; k < 150; ++k) sim.step(false); // far past the cap (~59 steps)
+    for (int k = 0; k < 150; ++k)
+        sim.step(false); // far past the cap (~59 steps)
     const double cap = mu * (kDij - kR);
     ASSERT_TRUE(demtest::closeRel(contactForces(sim).ft, cap, 1e-12));
 
@@ -115,24 +118,29 @@ TEST(UnitTangentialHistory, SpringResetsWhenPairSeparates) {
     dem::Simulation sim = makeSlidingPair(frictional(kt, mu));
     sim.setup(false);
     const double per_step = kt * kVt * kDt;
-    for (int k = 0; k < 20; ++k) sim.step(false);
+    for (int k = 0; k < 20; ++k)
+        sim.step(false);
     ASSERT_TRUE(demtest::closeRel(contactForces(sim).ft, 20 * per_step, 1e-10));
 
     // Still touching at a smaller overlap: the spring is kept (and is now below the lower cap).
     placeJAt(sim, 1.15);
     sim.step(false);
-    EXPECT_TRUE(demtest::closeRel(contactForces(sim).ft, 21 * per_step, 1e-9)) << contactForces(sim).ft;
+    EXPECT_TRUE(demtest::closeRel(contactForces(sim).ft, 21 * per_step, 1e-9))
+        << contactForces(sim).ft;
     ASSERT_FALSE(sim.exportHistory().empty());
 
-    // Separated (r > d_ij, still in the neighbour list): no force, and every spring is exactly zero.
+    // Separated (r > d_ij, still in the neighbour list): no force, and every spring is exactly
+    // zero.
     placeJAt(sim, 1.25);
     sim.step(false);
     ASSERT_EQ(sim.neighborList().entryCount(), 2u);
     EXPECT_EQ(sim.particles().fx[0], 0.0);
     EXPECT_EQ(sim.particles().torque[0], 0.0);
     EXPECT_TRUE(sim.exportHistory().empty());
-    for (double s : sim.neighborList().history().sx) EXPECT_EQ(s, 0.0);
-    for (double s : sim.neighborList().history().sy) EXPECT_EQ(s, 0.0);
+    for (double s : sim.neighborList().history().sx)
+        EXPECT_EQ(s, 0.0);
+    for (double s : sim.neighborList().history().sy)
+        EXPECT_EQ(s, 0.0);
 
     // Touching again: loading restarts from zero.
     placeJAt(sim, kR);
@@ -147,7 +155,8 @@ TEST(UnitTangentialHistory, SetupDoesNotAdvanceSprings) {
     EXPECT_EQ(sim.particles().torque[0], 0.0);
     sim.setup(false);
     EXPECT_EQ(sim.particles().torque[0], 0.0);
-    for (int k = 0; k < 10; ++k) sim.step(false);
+    for (int k = 0; k < 10; ++k)
+        sim.step(false);
     const double ft_step = contactForces(sim).ft;
     const double torque_step = sim.particles().torque[0];
     ASSERT_NE(torque_step, 0.0);
@@ -180,11 +189,12 @@ TEST(UnitTangentialHistory, TorquesOnBothDisksFollowFromTheTangentialForce) {
             const double rx = p.x[0] - p.x[1];
             const double ft_y = f.ft * f.nx; // t = (-n_y, n_x)
             const int tan = static_cast<int>(dem::VirialPart::Tangential);
-            EXPECT_TRUE(demtest::closeRel(o.part[tan].xy, -(1.0 / 400.0) * rx * ft_y, 1e-10)) << o.part[tan].xy;
+            EXPECT_TRUE(demtest::closeRel(o.part[tan].xy, -(1.0 / 400.0) * rx * ft_y, 1e-10))
+                << o.part[tan].xy;
             EXPECT_EQ(o.torque_sign_correlation, 1.0);
-            EXPECT_TRUE(demtest::closeRel(o.torque_rms,
-                                          std::sqrt(0.5 * (p.torque[0] * p.torque[0] + p.torque[1] * p.torque[1])),
-                                          1e-14));
+            EXPECT_TRUE(demtest::closeRel(
+                o.torque_rms,
+                std::sqrt(0.5 * (p.torque[0] * p.torque[0] + p.torque[1] * p.torque[1])), 1e-14));
         }
     }
 }

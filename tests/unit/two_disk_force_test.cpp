@@ -45,7 +45,8 @@ dem::Simulation makePair(double r, const dem::ContactParameters& c, const PairVe
         {kDi, kXi, kYi, v.vxi, v.vyi, v.wi},
         {kDj, kXi - r * kNx, kYi - r * kNy, v.vxj, v.vyj, v.wj},
     };
-    return dem::Simulation(demtest::makeParticles(disks), dem::LeesEdwardsBox(kBox, kBox, 0.0, 1e-3), c,
+    return dem::Simulation(demtest::makeParticles(disks),
+                           dem::LeesEdwardsBox(kBox, kBox, 0.0, 1e-3), c,
                            demtest::settingsWithSkin(0.3, profile_bins));
 }
 
@@ -191,7 +192,8 @@ TEST(UnitTwoDiskForce, AttractiveShellExertsNoTorque) {
     v.vyi = -0.4 * kNx;
     v.wi = 2.0;
     v.wj = -1.0;
-    dem::Simulation sim = makePair((1.0 + 0.5 * a) * kDij, demtest::contactParameters(1.0, 1.0, 1.0, 0.5, a), v);
+    dem::Simulation sim =
+        makePair((1.0 + 0.5 * a) * kDij, demtest::contactParameters(1.0, 1.0, 1.0, 0.5, a), v);
     sim.setup(false);
     for (int s = 0; s < 20; ++s) {
         sim.step(false);
@@ -201,7 +203,8 @@ TEST(UnitTwoDiskForce, AttractiveShellExertsNoTorque) {
     }
 }
 
-// Guards p_i^(c) = r F_c / (pi d_i^2): conservative only, positive in compression, negative in the shell.
+// Guards p_i^(c) = r F_c / (pi d_i^2): conservative only, positive in compression, negative in the
+// shell.
 TEST(UnitTwoDiskForce, ParticlePressureFromConservativeForce) {
     const double a = 0.05;
     PairVelocities v; // approaching pair, so damping is non-zero but must not enter p_i
@@ -217,8 +220,10 @@ TEST(UnitTwoDiskForce, ParticlePressureFromConservativeForce) {
         const double fc = analyticFc(r, kDij, a);
         const double expected_i = r * fc / (std::numbers::pi * kDi * kDi);
         const double expected_j = r * fc / (std::numbers::pi * kDj * kDj);
-        EXPECT_TRUE(demtest::closeRel(pressure[0], expected_i, 1e-12)) << pressure[0] << " vs " << expected_i;
-        EXPECT_TRUE(demtest::closeRel(pressure[1], expected_j, 1e-12)) << pressure[1] << " vs " << expected_j;
+        EXPECT_TRUE(demtest::closeRel(pressure[0], expected_i, 1e-12))
+            << pressure[0] << " vs " << expected_i;
+        EXPECT_TRUE(demtest::closeRel(pressure[1], expected_j, 1e-12))
+            << pressure[1] << " vs " << expected_j;
         if (r < kDij) {
             EXPECT_GT(pressure[0], 0.0);
         } else {
@@ -246,7 +251,8 @@ TEST(UnitTwoDiskForce, StressDecompositionOfOnePair) {
 
     for (const double r0 : {0.9 * kDij, (1.0 + 1.5 * a) * kDij}) {
         SCOPED_TRACE(testing::Message() << "r = " << r0);
-        dem::Simulation sim = makePair(r0, demtest::contactParameters(1.0, 1.0, 0.5, gamma_n, a), v, 1);
+        dem::Simulation sim =
+            makePair(r0, demtest::contactParameters(1.0, 1.0, 0.5, gamma_n, a), v, 1);
         sim.setup(true);
         const dem::Observables& o = sim.observables();
         const dem::Particles& p = sim.particles();
@@ -255,10 +261,10 @@ TEST(UnitTwoDiskForce, StressDecompositionOfOnePair) {
         const double conservative_xy = -(1.0 / area) * (g.dx * (fc * g.dy / g.r));
         const double conservative_yx = -(1.0 / area) * (g.dy * (fc * g.dx / g.r));
 
-        EXPECT_DOUBLE_EQ(o.total.xy, o.kinetic.xy + o.part[rep].xy + o.part[att].xy + o.part[dis].xy +
-                                         o.part[tan].xy);
-        EXPECT_DOUBLE_EQ(o.total.xx, o.kinetic.xx + o.part[rep].xx + o.part[att].xx + o.part[dis].xx +
-                                         o.part[tan].xx);
+        EXPECT_DOUBLE_EQ(o.total.xy, o.kinetic.xy + o.part[rep].xy + o.part[att].xy +
+                                         o.part[dis].xy + o.part[tan].xy);
+        EXPECT_DOUBLE_EQ(o.total.xx, o.kinetic.xx + o.part[rep].xx + o.part[att].xx +
+                                         o.part[dis].xx + o.part[tan].xx);
         EXPECT_NE(o.kinetic.xy, 0.0);
         EXPECT_EQ(o.part[tan].xy, 0.0) << "set-up does not load the springs";
 
@@ -266,9 +272,12 @@ TEST(UnitTwoDiskForce, StressDecompositionOfOnePair) {
             const double vn = ((p.vx[0] - p.vx[1]) * g.dx + (p.vy[0] - p.vy[1]) * g.dy) / g.r;
             const double fd = -m_red * gamma_n * vn;
             ASSERT_NE(fd, 0.0);
-            EXPECT_TRUE(demtest::closeRel(o.part[rep].xy, conservative_xy, 1e-12)) << o.part[rep].xy;
-            EXPECT_TRUE(demtest::closeRel(o.part[rep].yx, conservative_yx, 1e-12)) << o.part[rep].yx;
-            EXPECT_TRUE(demtest::closeRel(o.part[dis].xy, -(1.0 / area) * (g.dx * (fd * g.dy / g.r)), 1e-12))
+            EXPECT_TRUE(demtest::closeRel(o.part[rep].xy, conservative_xy, 1e-12))
+                << o.part[rep].xy;
+            EXPECT_TRUE(demtest::closeRel(o.part[rep].yx, conservative_yx, 1e-12))
+                << o.part[rep].yx;
+            EXPECT_TRUE(demtest::closeRel(o.part[dis].xy,
+                                          -(1.0 / area) * (g.dx * (fd * g.dy / g.r)), 1e-12))
                 << o.part[dis].xy;
             EXPECT_EQ(o.part[att].xy, 0.0);
             EXPECT_EQ(o.part[att].xx, 0.0);
@@ -276,7 +285,8 @@ TEST(UnitTwoDiskForce, StressDecompositionOfOnePair) {
             EXPECT_DOUBLE_EQ(o.coordination, 1.0);
             EXPECT_NEAR(o.max_overlap, kDij - g.r, 1e-14);
         } else {
-            EXPECT_TRUE(demtest::closeRel(o.part[att].xy, conservative_xy, 1e-12)) << o.part[att].xy;
+            EXPECT_TRUE(demtest::closeRel(o.part[att].xy, conservative_xy, 1e-12))
+                << o.part[att].xy;
             EXPECT_EQ(o.part[rep].xy, 0.0);
             EXPECT_EQ(o.part[dis].xy, 0.0);
             EXPECT_LT(o.part[att].pressure(), 0.0);

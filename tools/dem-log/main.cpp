@@ -12,10 +12,9 @@ int main(int argc, char** argv) {
     std::string file;
     bool json = false;
     po::options_description o("dem-log FILE.h5 [--json]");
-    o.add_options()
-        ("help,h", "print this help")
-        ("file", po::value(&file), "run file written by dem-sim")
-        ("json", po::bool_switch(&json), "one JSON array of events instead of a table");
+    o.add_options()("help,h", "print this help")("file", po::value(&file),
+                                                 "run file written by dem-sim")(
+        "json", po::bool_switch(&json), "one JSON array of events instead of a table");
     po::positional_options_description pos;
     pos.add("file", 1);
     try {
@@ -35,20 +34,24 @@ int main(int argc, char** argv) {
                 const dem::Event& e = events[k];
                 char time[64];
                 std::snprintf(time, sizeof time, "%.17g", e.time);
-                std::cout << "  {\"index\": " << k << ", \"step\": " << e.step << ", \"time\": " << time
-                          << ", \"wall_clock\": \"" << dem::jsonEscape(e.wall_clock) << "\", \"kind\": \""
-                          << dem::jsonEscape(e.kind) << "\", \"detail\": " << (e.detail.empty() ? "{}" : e.detail)
-                          << "}" << (k + 1 < events.size() ? "," : "") << "\n";
+                std::cout << "  {\"index\": " << k << ", \"step\": " << e.step
+                          << ", \"time\": " << time << ", \"wall_clock\": \""
+                          << dem::jsonEscape(e.wall_clock) << "\", \"kind\": \""
+                          << dem::jsonEscape(e.kind)
+                          << "\", \"detail\": " << (e.detail.empty() ? "{}" : e.detail) << "}"
+                          << (k + 1 < events.size() ? "," : "") << "\n";
             }
             std::cout << "]\n";
         } else {
-            std::printf("%-5s %-12s %-14s %-20s %-17s %s\n", "#", "step", "time", "wall clock (UTC)", "event", "detail");
+            std::printf("%-5s %-12s %-14s %-20s %-17s %s\n", "#", "step", "time",
+                        "wall clock (UTC)", "event", "detail");
             for (std::size_t k = 0; k < events.size(); ++k) {
                 const dem::Event& e = events[k];
                 std::string detail = e.detail;
                 if (detail.size() > 160) detail = detail.substr(0, 157) + "...";
-                std::printf("%-5zu %-12lld %-14.6g %-20s %-17s %s\n", k, static_cast<long long>(e.step), e.time,
-                            e.wall_clock.c_str(), e.kind.c_str(), detail.c_str());
+                std::printf("%-5zu %-12lld %-14.6g %-20s %-17s %s\n", k,
+                            static_cast<long long>(e.step), e.time, e.wall_clock.c_str(),
+                            e.kind.c_str(), detail.c_str());
             }
         }
     } catch (const std::exception& e) {

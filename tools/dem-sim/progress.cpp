@@ -26,10 +26,12 @@ void Progress::update(const std::string& phase, std::int64_t done, std::int64_t 
             const int width = 30;
             const int filled = static_cast<int>(f * width);
             const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
-            std::fprintf(stderr, "\r%-6s [%.*s%*s] %5.1f%%  %.3g steps/s  ETA %.0f s ", phase.c_str(),
-                         filled, "==============================", width - filled, "", 100.0 * f, rate, eta);
+            std::fprintf(stderr, "\r%-6s [%.*s%*s] %5.1f%%  %.3g steps/s  ETA %.0f s ",
+                         phase.c_str(), filled, "==============================", width - filled,
+                         "", 100.0 * f, rate, eta);
         } else {
-            std::fprintf(stderr, "\r%-6s step %lld  %.3g steps/s ", phase.c_str(), static_cast<long long>(done), rate);
+            std::fprintf(stderr, "\r%-6s step %lld  %.3g steps/s ", phase.c_str(),
+                         static_cast<long long>(done), rate);
         }
         std::fflush(stderr);
         return;
@@ -39,9 +41,11 @@ void Progress::update(const std::string& phase, std::int64_t done, std::int64_t 
         if (decile == last_decile_) return;
         last_decile_ = decile;
         std::fprintf(stderr, "%s: %lld/%lld steps (%d%%), %.3g steps/s\n", phase.c_str(),
-                     static_cast<long long>(done), static_cast<long long>(total), 10 * decile, rate);
+                     static_cast<long long>(done), static_cast<long long>(total), 10 * decile,
+                     rate);
     } else if (done % 10000 == 0) {
-        std::fprintf(stderr, "%s: step %lld, %.3g steps/s\n", phase.c_str(), static_cast<long long>(done), rate);
+        std::fprintf(stderr, "%s: step %lld, %.3g steps/s\n", phase.c_str(),
+                     static_cast<long long>(done), rate);
     }
 }
 
