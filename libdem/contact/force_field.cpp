@@ -37,7 +37,12 @@ void runKernel(const ForceField& ff, Particles& p, const LeesEdwardsBox& box, Ne
     const ContactLaw<Cohesion, Damping, Friction> law{
         LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c), makeDamping<Damping>(c),
         makeFriction<Friction>(c, ff.dt())};
-    computePairForces<Cohesion, Damping, Friction, Sample, Update>(law, p, box, list, sample);
+    // Same bits either way: the once-per-pair loop where no virial is due, the two-sided loop
+    // (which fills the per-particle virials) where one is.
+    if constexpr (Sample)
+        computePairForces<Cohesion, Damping, Friction, true, Update>(law, p, box, list, sample);
+    else
+        computePairForcesOnce<Cohesion, Damping, Friction, Update>(law, p, box, list);
 }
 
 template <class Cohesion, class Damping, class Friction> void fill(ForceField::Kernel (&k)[2][2]) {

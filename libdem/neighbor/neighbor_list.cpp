@@ -148,6 +148,19 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     }
     row_start_ = std::move(new_start);
     neighbors_ = std::move(new_neighbors);
+    // Rows are sorted and the list is symmetric: the reverse slot is a binary search away.
+    partner_.resize(neighbors_.size());
+    for (std::size_t i = 0; i + 1 < row_start_.size(); ++i)
+        for (std::uint32_t s = row_start_[i]; s < row_start_[i + 1]; ++s) {
+            const std::uint32_t j = neighbors_[s];
+            const auto first = neighbors_.begin() + row_start_[j],
+                       last = neighbors_.begin() + row_start_[j + 1];
+            partner_[s] = static_cast<std::uint32_t>(
+                std::lower_bound(first, last, static_cast<std::uint32_t>(i)) - neighbors_.begin());
+        }
+    pair_results_.fx.assign(neighbors_.size(), 0.0);
+    pair_results_.fy.assign(neighbors_.size(), 0.0);
+    pair_results_.torque.assign(neighbors_.size(), 0.0);
     ref_x_ = p.x;
     ref_y_ = p.y;
     ref_unwrapped_offset_ = box.strain() * box.ly();

@@ -46,6 +46,14 @@ public:
 
     bool keepsHistory() const { return keep_history_; }
     TangentialHistory& history() { return history_; }
+    /// The slot of the reverse pair: partner(slot of (i, j)) is the slot of (j, i).
+    const std::vector<std::uint32_t>& partners() const { return partner_; }
+    /// Per-slot results of the last once-per-pair evaluation (force on the row's particle and its
+    /// torque decrement), summed by each particle over its row; sized with the list.
+    struct PairResults {
+        std::vector<double> fx, fy, torque;
+    };
+    PairResults& pairResults() { return pair_results_; }
     const TangentialHistory& history() const { return history_; }
 
     std::int64_t buildCount() const { return builds_; }
@@ -63,6 +71,8 @@ private:
     std::vector<std::uint32_t> row_start_;
     std::vector<std::uint32_t> neighbors_;
     TangentialHistory history_;
+    std::vector<std::uint32_t> partner_;
+    PairResults pair_results_;
     std::vector<double> ref_x_, ref_y_;
     double ref_unwrapped_offset_ = 0.0; ///< rate * Ly * t at the last build
     std::int64_t builds_ = 0;
