@@ -17,6 +17,7 @@ NeighborList::NeighborList(double max_range, double skin, bool keep_history)
 bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) const {
     if (builds_ == 0 || ref_x_.size() != p.size()) return true;
     double max_sq = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_sq)
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double dx = p.x[i] - ref_x_[i];
         const double dy = p.y[i] - ref_y_[i];

@@ -58,6 +58,7 @@ std::vector<ContactRecord> Simulation::exportHistory() const {
 void Simulation::wrapIntoBox() {
     Particles& p = particles_;
     const bool have_reference = list_.buildCount() > 0;
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.x[i] >= box_.xlo() && p.x[i] < box_.xlo() + box_.lx() && p.y[i] >= box_.ylo() &&
             p.y[i] < box_.ylo() + box_.ly())
@@ -101,8 +102,9 @@ void Simulation::step(bool sample) {
 void Simulation::checkFinite() const {
     const Particles& p = particles_;
     bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite)
     for (std::size_t i = 0; i < p.size(); ++i)
-        finite &= std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i]);
+        finite = finite && std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i]);
     if (finite) return;
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i])) continue;
