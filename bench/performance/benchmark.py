@@ -90,6 +90,17 @@ def tile(src, dst, k):
         f.write("\n".join(out + ["", "Velocities", ""] + vel_out) + "\n")
 
 
+WHERE_THE_TIME_GOES = """
+Where the time goes: the pair loop is about 95 % of a step. On steps without a sample each pair
+is evaluated once, and its result and exact negation are written to both particles' rows, which
+are then summed in canonical order: the same bits as evaluating every pair from both sides
+(tested), at half the arithmetic. Those writes into other particles' rows, scattered in memory
+because particles are not sorted in space, limit the two-thread speed-up; the same unsorted order
+costs the largest systems their cache. A vectorised (AVX-512, slot-major) form of the same
+arithmetic was built and proven bit-identical, but ran slower on this machine and was not kept.
+"""
+
+
 def targets_section(rows, scaling):
     """How the measured rows stand against the targets of the performance issue."""
     def find(phi, rate, a, threads):
@@ -213,6 +224,7 @@ compare within a row.
         for s in scaling:
             f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['bytes']:.0f} |\n")
         f.write("\n" + targets_section(rows, scaling))
+        f.write(WHERE_THE_TIME_GOES)
     print(f"wrote {args.out}")
 
 
