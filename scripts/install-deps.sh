@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libcairo2-dev
   lammps
   python3-numpy python3-h5py python3-mdanalysis python3-matplotlib
+  time
 )
 missing=()
 for p in "${packages[@]}"; do
