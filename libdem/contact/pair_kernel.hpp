@@ -190,12 +190,12 @@ void computePairForcesOnce(const ContactLaw<Cohesion, Damping, Friction>& law, P
     double* __restrict out_tq = out.torque.data();
 
     // Each slot is written by exactly one pair evaluation (the lower index's), so threads never
-    // share a slot; the sums below start only when every slot is written. Low indices own more
-    // pairs than high ones, so the evaluation loop is shared out dynamically (which thread runs a
-    // pair changes no bit).
+    // share a slot; the sums below start only when every slot is written. Contiguous halves per
+    // thread: with ids in spatial order (as the preparation numbers them) each particle owns about
+    // half its pairs and the writes into other rows stay near the seam.
 #pragma omp parallel
     {
-#pragma omp for schedule(dynamic, 64)
+#pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
             const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
             const double radi = rad[i], mi = mass[i];

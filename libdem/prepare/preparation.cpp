@@ -2,7 +2,9 @@
 
 #include "libdem/sim/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -14,6 +16,54 @@ namespace {
 /// Uniform double in [0, 1) from the top 53 bits: the same numbers on every platform.
 double uniform01(std::mt19937_64& rng) {
     return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+/// Ids are labels the preparation is free to choose: number the relaxed disks 1..N along a
+/// boustrophedon path through cells about 2 d0 wide, so that storage order (ascending id) is
+/// spatial order and neighbours sit close in memory (as LAMMPS's atom sorting does). Springs are
+/// relabelled with their pairs.
+void numberAlongSnake(PreparedState& st, double box_length) {
+    Particles& p = st.particles;
+    const std::size_t n = p.size();
+    const int cells = std::max(1, static_cast<int>(box_length / 2.0));
+    const double width = box_length / cells;
+    std::vector<std::int64_t> key(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const int cx = std::clamp(static_cast<int>(p.x[i] / width), 0, cells - 1);
+        const int cy = std::clamp(static_cast<int>(p.y[i] / width), 0, cells - 1);
+        key[i] = static_cast<std::int64_t>(cy) * cells + (cy % 2 == 0 ? cx : cells - 1 - cx);
+    }
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+    Particles sorted;
+    sorted.resize(n);
+    std::vector<std::int64_t> new_id(n); // by old index (old ids are 1..N in index order)
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t i = order[k];
+        new_id[i] = static_cast<std::int64_t>(k) + 1;
+        sorted.id[k] = new_id[i];
+        sorted.type[k] = p.type[i];
+        sorted.radius[k] = p.radius[i];
+        sorted.mass[k] = p.mass[i];
+        sorted.x[k] = p.x[i];
+        sorted.y[k] = p.y[i];
+    }
+    p = std::move(sorted);
+    for (ContactRecord& r : st.history) {
+        std::int64_t a = new_id[static_cast<std::size_t>(r.id_i - 1)], b = new_id[static_cast<std::size_t>(r.id_j - 1)];
+        if (a > b) {
+            // The record holds the (i, j) spring; the (j, i) one is its exact negation.
+            std::swap(a, b);
+            r.sx = -r.sx;
+            r.sy = -r.sy;
+        }
+        r.id_i = a;
+        r.id_j = b;
+    }
+    std::sort(st.history.begin(), st.history.end(), [](const ContactRecord& a, const ContactRecord& b) {
+        return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
+    });
 }
 
 } // namespace
@@ -94,6 +144,7 @@ PreparedState prepare(const PreparationSettings& s, const ContactParameters& con
     std::fill(p.fx.begin(), p.fx.end(), 0.0);
     std::fill(p.fy.begin(), p.fy.end(), 0.0);
     std::fill(p.torque.begin(), p.torque.end(), 0.0);
+    numberAlongSnake(out, out.box_length);
     return out;
 }
 

@@ -41,6 +41,7 @@ double boxLengthFor(int n, double phi, double diameter_ratio);
 Particles placeRandomly(int n, double box_length, double diameter_ratio, std::uint64_t seed);
 
 /// Placement followed by relaxation; `progress(step, ke_per_particle)` is called now and then.
+/// The relaxed disks are renumbered 1..N in spatial (boustrophedon cell) order.
 /// Relaxed means sum m v^2 / 2N below the threshold while falling (placement starts at rest, where
 /// it is small before anything has moved), or exactly zero. Throws std::runtime_error when
 /// max_steps pass without reaching the threshold. Velocities and spins are zeroed at the end, so
