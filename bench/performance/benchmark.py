@@ -94,10 +94,12 @@ WHERE_THE_TIME_GOES = """
 Where the time goes: the pair loop is about 95 % of a step. On steps without a sample each pair
 is evaluated once, and its result and exact negation are written to both particles' rows, which
 are then summed in canonical order: the same bits as evaluating every pair from both sides
-(tested), at half the arithmetic. Those writes into other particles' rows, scattered in memory
-because particles are not sorted in space, limit the two-thread speed-up; the same unsorted order
-costs the largest systems their cache. A vectorised (AVX-512, slot-major) form of the same
-arithmetic was built and proven bit-identical, but ran slower on this machine and was not kept.
+(tested), at half the arithmetic. The preparation numbers particles in spatial order, so rows and
+their partners sit close in memory and each thread's half of the system meets the other's only at
+a seam; a data file in random order runs about as fast on one thread but gains much less from the
+second. Particles drift from that order during long runs (no re-sorting yet), and the largest
+systems pay for it in cache misses. A vectorised (AVX-512, slot-major) form of the same arithmetic
+was built and proven bit-identical, but ran slower on this machine and was not kept.
 """
 
 
