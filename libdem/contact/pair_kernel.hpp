@@ -100,29 +100,48 @@ inline PairOutcome evaluatePair(const ContactLaw<Cohesion, Damping, Friction>& l
     return o;
 }
 
+/// What both pair loops read: particle arrays, the list, and the springs (null without friction;
+/// evaluatePair touches them only when the law has history).
+template <class Friction> struct PairInputs {
+    const double *x, *y, *vx, *vy, *w, *rad, *mass;
+    const std::uint32_t *row, *nbr;
+    double* hist_x = nullptr;
+    double* hist_y = nullptr;
+
+    PairInputs(const Particles& p, NeighborList& list)
+        : x(p.x.data()), y(p.y.data()), vx(p.vx.data()), vy(p.vy.data()), w(p.omega.data()),
+          rad(p.radius.data()), mass(p.mass.data()), row(list.rowStarts().data()),
+          nbr(list.neighbors().data()) {
+        if constexpr (Friction::hasHistory) {
+            hist_x = list.history().sx.data();
+            hist_y = list.history().sy.data();
+        }
+    }
+    double* springX(std::uint32_t slot) const {
+        return Friction::hasHistory ? hist_x + slot : nullptr;
+    }
+    double* springY(std::uint32_t slot) const {
+        return Friction::hasHistory ? hist_y + slot : nullptr;
+    }
+};
+
 template <class Cohesion, class Damping, class Friction, bool Sample, bool UpdateHistory>
 void computePairForces(const ContactLaw<Cohesion, Damping, Friction>& law, Particles& p,
                        const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample) {
+    const PairInputs<Friction> in(p, list);
     const std::size_t n = p.size();
-    const double* __restrict x = p.x.data();
-    const double* __restrict y = p.y.data();
-    const double* __restrict vx = p.vx.data();
-    const double* __restrict vy = p.vy.data();
-    const double* __restrict w = p.omega.data();
-    const double* __restrict rad = p.radius.data();
-    const double* __restrict mass = p.mass.data();
+    const double* __restrict x = in.x;
+    const double* __restrict y = in.y;
+    const double* __restrict vx = in.vx;
+    const double* __restrict vy = in.vy;
+    const double* __restrict w = in.w;
+    const double* __restrict rad = in.rad;
+    const double* __restrict mass = in.mass;
+    const std::uint32_t* __restrict row = in.row;
+    const std::uint32_t* __restrict nbr = in.nbr;
     double* __restrict fx_out = p.fx.data();
     double* __restrict fy_out = p.fy.data();
     double* __restrict tq_out = p.torque.data();
-    double* hist_x = nullptr;
-    double* hist_y = nullptr;
-    double unused_x = 0.0, unused_y = 0.0;
-    if constexpr (Friction::hasHistory) {
-        hist_x = list.history().sx.data();
-        hist_y = list.history().sy.data();
-    }
-    const std::uint32_t* __restrict row = list.rowStarts().data();
-    const std::uint32_t* __restrict nbr = list.neighbors().data();
 
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -133,10 +152,9 @@ void computePairForces(const ContactLaw<Cohesion, Damping, Friction>& law, Parti
         for (std::uint32_t slot = row[i]; slot < row[i + 1]; ++slot) {
             const std::uint32_t j = nbr[slot];
             const Separation s = box.separation(xi, yi, x[j], y[j]);
-            double* sx = Friction::hasHistory ? hist_x + slot : &unused_x;
-            double* sy = Friction::hasHistory ? hist_y + slot : &unused_y;
             const PairOutcome o = evaluatePair<Cohesion, Damping, Friction, UpdateHistory>(
-                law, s, radi, rad[j], vxi, vyi, wi, vx[j], vy[j], w[j], mi, mass[j], sx, sy);
+                law, s, radi, rad[j], vxi, vyi, wi, vx[j], vy[j], w[j], mi, mass[j],
+                in.springX(slot), in.springY(slot));
             if (o.shell) {
                 fxi += o.fx;
                 fyi += o.fy;
@@ -166,23 +184,17 @@ void computePairForces(const ContactLaw<Cohesion, Damping, Friction>& law, Parti
 template <class Cohesion, class Damping, class Friction, bool UpdateHistory>
 void computePairForcesOnce(const ContactLaw<Cohesion, Damping, Friction>& law, Particles& p,
                            const LeesEdwardsBox& box, NeighborList& list) {
+    const PairInputs<Friction> in(p, list);
     const std::size_t n = p.size();
-    const double* __restrict x = p.x.data();
-    const double* __restrict y = p.y.data();
-    const double* __restrict vx = p.vx.data();
-    const double* __restrict vy = p.vy.data();
-    const double* __restrict w = p.omega.data();
-    const double* __restrict rad = p.radius.data();
-    const double* __restrict mass = p.mass.data();
-    double* hist_x = nullptr;
-    double* hist_y = nullptr;
-    double unused_x = 0.0, unused_y = 0.0;
-    if constexpr (Friction::hasHistory) {
-        hist_x = list.history().sx.data();
-        hist_y = list.history().sy.data();
-    }
-    const std::uint32_t* __restrict row = list.rowStarts().data();
-    const std::uint32_t* __restrict nbr = list.neighbors().data();
+    const double* __restrict x = in.x;
+    const double* __restrict y = in.y;
+    const double* __restrict vx = in.vx;
+    const double* __restrict vy = in.vy;
+    const double* __restrict w = in.w;
+    const double* __restrict rad = in.rad;
+    const double* __restrict mass = in.mass;
+    const std::uint32_t* __restrict row = in.row;
+    const std::uint32_t* __restrict nbr = in.nbr;
     const std::uint32_t* __restrict partner = list.partners().data();
     NeighborList::PairResults& out = list.pairResults();
     double* __restrict out_fx = out.fx.data();
@@ -203,14 +215,14 @@ void computePairForcesOnce(const ContactLaw<Cohesion, Damping, Friction>& law, P
                 const std::uint32_t j = nbr[slot];
                 if (j < i) continue;
                 const Separation s = box.separation(xi, yi, x[j], y[j]);
-                double* sx = Friction::hasHistory ? hist_x + slot : &unused_x;
-                double* sy = Friction::hasHistory ? hist_y + slot : &unused_y;
+                double* sx = in.springX(slot);
+                double* sy = in.springY(slot);
                 const PairOutcome o = evaluatePair<Cohesion, Damping, Friction, UpdateHistory>(
                     law, s, radi, rad[j], vxi, vyi, wi, vx[j], vy[j], w[j], mi, mass[j], sx, sy);
                 const std::uint32_t back = partner[slot];
                 if constexpr (Friction::hasHistory) {
-                    hist_x[back] = o.contact ? -*sx : 0.0;
-                    hist_y[back] = o.contact ? -*sy : 0.0;
+                    *in.springX(back) = o.contact ? -*sx : 0.0;
+                    *in.springY(back) = o.contact ? -*sy : 0.0;
                 }
                 out_fx[slot] = o.fx;
                 out_fy[slot] = o.fy;
