@@ -13,6 +13,8 @@ add_library(dem
 )
 target_include_directories(dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dem PUBLIC OpenMP::OpenMP_CXX)
+# sqrt never sets errno, so the pair kernel's lane-wise square roots become vector instructions.
+target_compile_options(dem PRIVATE -fno-math-errno)
 target_include_directories(dem PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(dem PUBLIC ${HDF5_C_LIBRARIES})
 target_compile_definitions(dem PUBLIC DEM_VERSION="${PROJECT_VERSION}" DEM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

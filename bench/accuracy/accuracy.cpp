@@ -86,8 +86,8 @@ double potentialEnergy(const dem::Simulation& sim) {
     const dem::NeighborList& list = sim.neighborList();
     double u = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::uint32_t s = list.rowBegin(i); s < list.rowEnd(i); ++s) {
-            const std::uint32_t j = list.neighbor(s);
+        for (std::uint32_t s = 0; s < list.row(i).count; ++s) {
+            const std::uint32_t j = list.neighbor(list.row(i).entry(s));
             const dem::Separation d = sim.box().separation(p.x[i], p.y[i], p.x[j], p.y[j]);
             const double r = std::hypot(d.dx, d.dy), overlap = p.radius[i] + p.radius[j] - r;
             if (overlap > 0)

@@ -1,26 +1,25 @@
 #pragma once
 // The paper's contact law split into compile-time policies (section "Model and numerical method").
-// Each policy is a small stateless evaluator with inline, branch-free arithmetic on one pair; the
-// pair loop (pair_kernel.hpp) combines them with `if constexpr`, so an effect a scene does not use
-// is not compiled into its kernel at all.
+// Each policy is a small stateless evaluator of branch-free arithmetic on a batch of pairs, one
+// pair per SIMD lane (simd/lanes.hpp); the pair kernel (pair_kernel.hpp) combines them with
+// `if constexpr`, so an effect a scene does not use is not compiled into its kernel at all.
 //
 // Sign conventions, shared by every policy: r_ij = r_i - r_j, n_ij = r_ij / r, t_ij = z x n_ij;
 // a positive normal force pushes i away from j; forces are "force on i". Units: kn = d0 = m0 = 1.
 // Arithmetic follows LAMMPS pair gran/hooke/history operation by operation (including the "ccel"
 // form F_n / r), so the dry model agrees with stock LAMMPS to round-off.
-#include "libdem/params/model_parameters.hpp"
-
-#include <cmath>
+#include "libdem/simd/lanes.hpp"
 
 namespace dem::contact {
+
+using simd::Mask;
+using simd::VecD;
 
 /// Eq. (fc), first branch: F_c = kn (d_ij - r) for r < r_m, continued with the same slope into the
 /// attractive region d_ij < r < r_m. Returned as F_c / r (LAMMPS "ccel" form).
 struct LinearRepulsion {
     double kn;
-    double forceOverR(double radsum, double r, double rinv) const {
-        return kn * (radsum - r) * rinv;
-    }
+    VecD forceOverR(VecD radsum, VecD r, VecD rinv) const { return kn * (radsum - r) * rinv; }
 };
 
 /// No attraction: the interaction range is the contact distance d_ij.
@@ -37,12 +36,11 @@ struct PiecewiseLinearCohesion {
     double one_plus_a;
     double one_plus_2a;
 
-    double cutoff(double radsum) const { return one_plus_2a * radsum; }
+    VecD cutoff(VecD radsum) const { return one_plus_2a * radsum; }
     /// Scalar conservative force F_c for d_ij <= r < l_c (negative: attraction).
-    double shellForce(double radsum, double r) const {
-        const double r_m = one_plus_a * radsum;
-        if (r < r_m) return kn * (radsum - r);
-        return -kn * (one_plus_2a * radsum - r);
+    VecD shellForce(VecD radsum, VecD r) const {
+        const VecD r_m = one_plus_a * radsum;
+        return simd::select(r < r_m, kn * (radsum - r), -kn * (one_plus_2a * radsum - r));
     }
 };
 
@@ -56,7 +54,7 @@ struct NoDamping {
 struct ViscousNormalDamping {
     static constexpr bool enabled = true;
     double gamma_n;
-    double dampOverR(double m_red, double vnnr, double rsqinv) const {
+    VecD dampOverR(VecD m_red, VecD vnnr, VecD rsqinv) const {
         return m_red * gamma_n * vnnr * rsqinv;
     }
 };
@@ -78,38 +76,34 @@ struct CoulombFriction {
     double mu;
     double dt;
 
-    /// Updates the spring (sx, sy) of one contact in place and returns the tangential force on i.
-    /// vt1, vt2: tangential relative velocity of the surfaces at the contact (LAMMPS vtr).
-    /// normal_force_r: the contact's (elastic + dissipative) F_n / r.
+    /// Advances the springs (sx, sy) of a batch of contacts in place and returns the tangential
+    /// force on i in (fs1, fs2). vt1, vt2: tangential relative velocity of the surfaces at the
+    /// contact (LAMMPS vtr); normal_force_over_r: the contact's (elastic + dissipative) F_n / r.
     template <bool UpdateHistory>
-    void apply(double dx, double dy, double r, double rsqinv, double vt1, double vt2,
-               double normal_force_over_r, double& sx, double& sy, double& fs1, double& fs2) const {
+    void apply(VecD dx, VecD dy, VecD r, VecD rsqinv, VecD vt1, VecD vt2, VecD normal_force_over_r,
+               VecD& sx, VecD& sy, VecD& fs1, VecD& fs2) const {
         if constexpr (UpdateHistory) {
             sx += vt1 * dt;
             sy += vt2 * dt;
         }
-        const double shrmag = std::sqrt(sx * sx + sy * sy);
-        const double rsht = (sx * dx + sy * dy) * rsqinv;
+        // LAMMPS tests |s| != 0; |s|^2 != 0 is the same test without a square root.
+        const Mask spring_nonzero = (sx * sx + sy * sy) != 0.0;
+        const VecD rsht = (sx * dx + sy * dy) * rsqinv;
         if constexpr (UpdateHistory) {
             sx -= rsht * dx;
             sy -= rsht * dy;
         }
         fs1 = -(kt * sx);
         fs2 = -(kt * sy);
-        const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2);
-        const double fn = mu * std::fabs(normal_force_over_r * r);
-        if (fs > fn) {
-            if (shrmag != 0.0) {
-                const double scale = fn / fs;
-                sx = scale * sx;
-                sy = scale * sy;
-                fs1 *= scale;
-                fs2 *= scale;
-            } else {
-                fs1 = 0.0;
-                fs2 = 0.0;
-            }
-        }
+        const VecD fs = simd::sqrt(fs1 * fs1 + fs2 * fs2);
+        const VecD fn = mu * simd::abs(normal_force_over_r * r);
+        const Mask slipping = fs > fn;
+        const VecD scale = fn / simd::select(slipping, fs, simd::broadcast(1.0));
+        const Mask rescale = slipping & spring_nonzero;
+        sx = simd::select(rescale, scale * sx, sx);
+        sy = simd::select(rescale, scale * sy, sy);
+        fs1 = simd::select(slipping, simd::zeroUnless(spring_nonzero, fs1 * scale), fs1);
+        fs2 = simd::select(slipping, simd::zeroUnless(spring_nonzero, fs2 * scale), fs2);
     }
 };
 

@@ -30,30 +30,31 @@ template <class Friction> Friction makeFriction(const ContactParameters& c, doub
         return Friction{};
 }
 
-template <class Cohesion, class Damping, class Friction, bool Sample, bool Update>
-void runKernel(const ForceField& ff, Particles& p, const LeesEdwardsBox& box, NeighborList& list,
-               ParticleVirials* sample) {
+template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample, bool Update>
+void runKernel(const ForceField& ff, const simd::ParticleRecord* rec, Particles& p,
+               const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample) {
     const ContactParameters& c = ff.parameters();
     const ContactLaw<Cohesion, Damping, Friction> law{
         LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c), makeDamping<Damping>(c),
         makeFriction<Friction>(c, ff.dt())};
-    // Same bits either way: the once-per-pair loop where no virial is due, the two-sided loop
-    // (which fills the per-particle virials) where one is.
-    if constexpr (Sample)
-        computePairForces<Cohesion, Damping, Friction, true, Update>(law, p, box, list, sample);
-    else
-        computePairForcesOnce<Cohesion, Damping, Friction, Update>(law, p, box, list);
+    computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(law, rec, box, list, p,
+                                                                             sample);
 }
 
-template <class Cohesion, class Damping, class Friction> void fill(ForceField::Kernel (&k)[2][2]) {
-    k[0][0] = &runKernel<Cohesion, Damping, Friction, false, false>;
-    k[0][1] = &runKernel<Cohesion, Damping, Friction, false, true>;
-    k[1][0] = &runKernel<Cohesion, Damping, Friction, true, false>;
-    k[1][1] = &runKernel<Cohesion, Damping, Friction, true, true>;
+template <class Cohesion, class Damping, class Friction>
+void fill(ForceField::Kernel (&k)[2][2][2]) {
+    k[0][0][0] = &runKernel<Cohesion, Damping, Friction, false, false, false>;
+    k[0][0][1] = &runKernel<Cohesion, Damping, Friction, false, false, true>;
+    k[0][1][0] = &runKernel<Cohesion, Damping, Friction, false, true, false>;
+    k[0][1][1] = &runKernel<Cohesion, Damping, Friction, false, true, true>;
+    k[1][0][0] = &runKernel<Cohesion, Damping, Friction, true, false, false>;
+    k[1][0][1] = &runKernel<Cohesion, Damping, Friction, true, false, true>;
+    k[1][1][0] = &runKernel<Cohesion, Damping, Friction, true, true, false>;
+    k[1][1][1] = &runKernel<Cohesion, Damping, Friction, true, true, true>;
 }
 
 template <class Cohesion, class Damping>
-void selectFriction(const ContactParameters& c, ForceField::Kernel (&k)[2][2]) {
+void selectFriction(const ContactParameters& c, ForceField::Kernel (&k)[2][2][2]) {
     if (c.hasFriction())
         fill<Cohesion, Damping, CoulombFriction>(k);
     else
@@ -61,7 +62,7 @@ void selectFriction(const ContactParameters& c, ForceField::Kernel (&k)[2][2]) {
 }
 
 template <class Cohesion>
-void selectDamping(const ContactParameters& c, ForceField::Kernel (&k)[2][2]) {
+void selectDamping(const ContactParameters& c, ForceField::Kernel (&k)[2][2][2]) {
     if (c.hasDamping())
         selectFriction<Cohesion, ViscousNormalDamping>(c, k);
     else
@@ -105,9 +106,20 @@ ForceField::ForceField(const ContactParameters& c, double dt) : params_(c), dt_(
 }
 
 void ForceField::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& list,
-                         ParticleVirials* sample, bool update_history) const {
+                         ParticleVirials* sample, bool update_history) {
     if (sample && sample->size() != p.size()) sample->resize(p.size());
-    kernels_[sample ? 1 : 0][update_history ? 1 : 0](*this, p, box, list, sample);
+    const std::vector<std::uint32_t>& order = list.kernelOrder();
+    records_.resize(order.size());
+    simd::ParticleRecord* __restrict rec = records_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        const std::uint32_t i = order[k];
+        rec[k] = {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.radius[i], p.mass[i], 0.0};
+    }
+    // A box that has never been sheared (offset and rate zero) needs no image terms.
+    const bool sheared = box.offset() != 0.0 || box.shearRate() != 0.0;
+    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](*this, rec, p, box, list,
+                                                                      sample);
 }
 
 std::string ForceField::kernelName() const {

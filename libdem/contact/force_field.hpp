@@ -5,9 +5,11 @@
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/observe/virial_sample.hpp"
 #include "libdem/params/model_parameters.hpp"
+#include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
 #include <string>
+#include <vector>
 
 namespace dem {
 
@@ -20,8 +22,9 @@ public:
     /// step, the full ones at set-up). `sample` non-null fills the per-particle virials.
     /// `update_history` false evaluates the tangential springs without advancing them, as LAMMPS
     /// does during run set-up.
+    /// The kernel reads the particles as records in the list's kernel order, refreshed here.
     void compute(Particles& p, const LeesEdwardsBox& box, NeighborList& list,
-                 ParticleVirials* sample, bool update_history) const;
+                 ParticleVirials* sample, bool update_history);
 
     const ContactParameters& parameters() const { return params_; }
     double dt() const { return dt_; }
@@ -33,13 +36,14 @@ public:
     /// The effects compiled into the selected kernel, e.g. "repulsion+attraction+damping+friction".
     std::string kernelName() const;
 
-    using Kernel = void (*)(const ForceField&, Particles&, const LeesEdwardsBox&, NeighborList&,
-                            ParticleVirials*);
+    using Kernel = void (*)(const ForceField&, const simd::ParticleRecord*, Particles&,
+                            const LeesEdwardsBox&, NeighborList&, ParticleVirials*);
 
 private:
     ContactParameters params_;
     double dt_;
-    Kernel kernels_[2][2]; ///< [sample][update_history]
+    Kernel kernels_[2][2][2]; ///< [sheared][sample][update_history]
+    std::vector<simd::ParticleRecord> records_;
 };
 
 } // namespace dem

@@ -1,24 +1,20 @@
 #pragma once
-// The pair loops: neighbour traversal, Lees-Edwards separation, force/torque accumulation and
-// (only on sample steps) the per-particle virial. Effects are compile-time policies; the
-// instantiation is chosen once at set-up by ForceField.
+// The pair kernel: neighbour traversal, Lees-Edwards separation, force/torque accumulation and
+// (only on sample steps) the per-particle virial, for one block of simd::kLanes particles at a
+// time (one particle per lane) walking their slot-major neighbour rows together. Effects are
+// compile-time policies; the instantiation is chosen once at set-up by ForceField.
 //
 // The list is full (each pair from both sides) and every pair evaluation is exactly antisymmetric
 // (evaluating (j, i) gives the exact negation of (i, j)'s force and spring, and the same torque
-// factor). Each particle sums its own force in canonical neighbour order and writes no one else's
-// row, so the result is bitwise independent of the thread count and of when the list was built.
-// Two loops share one pair evaluator and give the same bits:
-//  - computePairForces evaluates every pair from both sides and fills the virials (sample steps);
-//  - computePairForcesOnce evaluates each pair once, from its lower index, writes the result and
-//    its exact negation into both rows' slots, and then sums each row in order (all other steps:
-//    half the arithmetic).
+// factor), so momentum is conserved to the last bit. Each particle sums its own force in its row
+// order and writes no one else's: no scatter, no atomics, and bitwise independence of the thread
+// count.
 #include "libdem/box/lees_edwards_box.hpp"
 #include "libdem/contact/contact_law.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/observe/virial_sample.hpp"
+#include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
-
-#include <cmath>
 
 namespace dem::contact {
 
@@ -29,221 +25,176 @@ template <class Cohesion, class Damping, class Friction> struct ContactLaw {
     Friction friction;
 };
 
-/// One pair (i, j) seen from i: the force on i, the torque factor tor3 (torque on i is
-/// -r_i tor3, on j -r_j tor3) and the parts the virial split needs.
-struct PairOutcome {
-    bool contact = false; ///< r < d_ij
-    bool shell = false;   ///< d_ij <= r < l_c (attraction only)
-    double fx = 0.0, fy = 0.0;
-    double tor3 = 0.0;
-    double elastic = 0.0, damp = 0.0; ///< contact: kn (d_ij - r) / r and eta_n v_n . r / r^2
-    double fs1 = 0.0, fs2 = 0.0;      ///< contact: tangential force
-};
+/// Per-lane virial sums of a block, split as VirialAccumulator.
+struct VirialLanes {
+    VecD xx[kVirialPartCount]{}, yy[kVirialPartCount]{}, xy[kVirialPartCount]{},
+        yx[kVirialPartCount]{};
+    VecD contacts{};
 
-/// Evaluates one pair and advances (or resets) its spring (sx, sy) in place.
-template <class Cohesion, class Damping, class Friction, bool UpdateHistory>
-inline PairOutcome evaluatePair(const ContactLaw<Cohesion, Damping, Friction>& law,
-                                const Separation& s, double radi, double radj, double vxi,
-                                double vyi, double wi, double vxj, double vyj, double wj, double mi,
-                                double mj, double* sx, double* sy) {
-    PairOutcome o;
-    const double dx = s.dx, dy = s.dy;
-    const double rsq = dx * dx + dy * dy;
-    const double radsum = radi + radj;
-    if (rsq >= radsum * radsum) {
-        if constexpr (Friction::hasHistory) {
-            *sx = 0.0;
-            *sy = 0.0;
+    void add(VirialPart part, VecD dx, VecD dy, VecD fx, VecD fy) {
+        const int k = static_cast<int>(part);
+        xx[k] += dx * fx;
+        yy[k] += dy * fy;
+        xy[k] += dx * fy;
+        yx[k] += dy * fx;
+    }
+    VirialAccumulator lane(int l) const {
+        VirialAccumulator a;
+        for (int k = 0; k < kVirialPartCount; ++k) {
+            a.xx[k] = xx[k][l];
+            a.yy[k] = yy[k][l];
+            a.xy[k] = xy[k][l];
+            a.yx[k] = yx[k][l];
         }
-        if constexpr (Cohesion::enabled) {
-            const double lc = law.cohesion.cutoff(radsum);
-            if (rsq < lc * lc) {
-                const double r = std::sqrt(rsq);
-                const double ccel = law.cohesion.shellForce(radsum, r) / r;
-                o.shell = true;
-                o.fx = dx * ccel;
-                o.fy = dy * ccel;
-            }
-        }
-        return o;
-    }
-    // Overlapping pair: elastic repulsion, normal damping, friction.
-    const double r = std::sqrt(rsq);
-    const double rinv = 1.0 / r;
-    const double rsqinv = 1.0 / rsq;
-    // Relative velocity to the image of j; the image's extra vx is subtracted last so that the
-    // (j, i) evaluation is the exact negation of (i, j).
-    const double vr1 = (vxi - vxj) - s.image_vx;
-    const double vr2 = vyi - vyj;
-    const double vnnr = vr1 * dx + vr2 * dy;
-    o.contact = true;
-    o.elastic = law.normal.forceOverR(radsum, r, rinv);
-    if constexpr (Damping::enabled) {
-        const double m_red = mi * mj / (mi + mj);
-        o.damp = law.damping.dampOverR(m_red, vnnr, rsqinv);
-    }
-    const double ccel = o.elastic - o.damp;
-    if constexpr (Friction::hasHistory) {
-        const double vn1 = dx * vnnr * rsqinv;
-        const double vn2 = dy * vnnr * rsqinv;
-        const double vt1 = vr1 - vn1;
-        const double vt2 = vr2 - vn2;
-        const double wr3 = (radi * wi + radj * wj) * rinv;
-        const double vtr1 = vt1 + dy * wr3;
-        const double vtr2 = vt2 - dx * wr3;
-        law.friction.template apply<UpdateHistory>(dx, dy, r, rsqinv, vtr1, vtr2, ccel, *sx, *sy,
-                                                   o.fs1, o.fs2);
-        o.tor3 = rinv * (dx * o.fs2 - dy * o.fs1);
-    }
-    o.fx = dx * ccel + o.fs1;
-    o.fy = dy * ccel + o.fs2;
-    return o;
-}
-
-/// What both pair loops read: particle arrays, the list, and the springs (null without friction;
-/// evaluatePair touches them only when the law has history).
-template <class Friction> struct PairInputs {
-    const double *x, *y, *vx, *vy, *w, *rad, *mass;
-    const std::uint32_t *row, *nbr;
-    double* hist_x = nullptr;
-    double* hist_y = nullptr;
-
-    PairInputs(const Particles& p, NeighborList& list)
-        : x(p.x.data()), y(p.y.data()), vx(p.vx.data()), vy(p.vy.data()), w(p.omega.data()),
-          rad(p.radius.data()), mass(p.mass.data()), row(list.rowStarts().data()),
-          nbr(list.neighbors().data()) {
-        if constexpr (Friction::hasHistory) {
-            hist_x = list.history().sx.data();
-            hist_y = list.history().sy.data();
-        }
-    }
-    double* springX(std::uint32_t slot) const {
-        return Friction::hasHistory ? hist_x + slot : nullptr;
-    }
-    double* springY(std::uint32_t slot) const {
-        return Friction::hasHistory ? hist_y + slot : nullptr;
+        a.contacts = static_cast<int>(contacts[l]);
+        return a;
     }
 };
 
-template <class Cohesion, class Damping, class Friction, bool Sample, bool UpdateHistory>
-void computePairForces(const ContactLaw<Cohesion, Damping, Friction>& law, Particles& p,
-                       const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample) {
-    const PairInputs<Friction> in(p, list);
+/// Forces and torques on every particle from the list, written into p.fx, p.fy, p.torque (by
+/// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()).
+/// Sheared: the box has a non-zero offset or shear rate (otherwise the image terms are skipped).
+template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample,
+          bool UpdateHistory>
+void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
+                        const simd::ParticleRecord* rec, const LeesEdwardsBox& box,
+                        NeighborList& list, Particles& p, ParticleVirials* sample) {
+    using simd::select;
+    using simd::zeroUnless;
+    constexpr int W = simd::kLanes;
     const std::size_t n = p.size();
-    const double* __restrict x = in.x;
-    const double* __restrict y = in.y;
-    const double* __restrict vx = in.vx;
-    const double* __restrict vy = in.vy;
-    const double* __restrict w = in.w;
-    const double* __restrict rad = in.rad;
-    const double* __restrict mass = in.mass;
-    const std::uint32_t* __restrict row = in.row;
-    const std::uint32_t* __restrict nbr = in.nbr;
-    double* __restrict fx_out = p.fx.data();
-    double* __restrict fy_out = p.fy.data();
-    double* __restrict tq_out = p.torque.data();
+    const std::size_t blocks = list.blockCount();
+    const std::uint32_t* __restrict nbr = list.slotNeighbors();
+    const double* __restrict lengths = list.rowLengths();
+    const std::uint32_t* __restrict order = list.kernelOrder().data();
+    double* __restrict hist_x = Friction::hasHistory ? list.history().sx.data() : nullptr;
+    double* __restrict hist_y = Friction::hasHistory ? list.history().sy.data() : nullptr;
+    const double lx = box.lx(), ly = box.ly(), half_lx = 0.5 * lx, half_ly = 0.5 * ly;
+    const double offset = box.offset(), image_speed = box.shearRate() * ly;
 
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
-        const double radi = rad[i], mi = mass[i];
-        double fxi = 0.0, fyi = 0.0, tqi = 0.0;
-        VirialAccumulator acc;
-        for (std::uint32_t slot = row[i]; slot < row[i + 1]; ++slot) {
-            const std::uint32_t j = nbr[slot];
-            const Separation s = box.separation(xi, yi, x[j], y[j]);
-            const PairOutcome o = evaluatePair<Cohesion, Damping, Friction, UpdateHistory>(
-                law, s, radi, rad[j], vxi, vyi, wi, vx[j], vy[j], w[j], mi, mass[j],
-                in.springX(slot), in.springY(slot));
-            if (o.shell) {
-                fxi += o.fx;
-                fyi += o.fy;
-                if constexpr (Sample) acc.add(VirialPart::Attractive, s.dx, s.dy, o.fx, o.fy);
-            } else if (o.contact) {
-                if constexpr (Friction::hasHistory) tqi -= radi * o.tor3;
-                fxi += o.fx;
-                fyi += o.fy;
-                if constexpr (Sample) {
-                    acc.add(VirialPart::Repulsive, s.dx, s.dy, s.dx * o.elastic, s.dy * o.elastic);
-                    if constexpr (Damping::enabled)
-                        acc.add(VirialPart::Dissipative, s.dx, s.dy, -(s.dx * o.damp),
-                                -(s.dy * o.damp));
-                    if constexpr (Friction::hasHistory)
-                        acc.add(VirialPart::Tangential, s.dx, s.dy, o.fs1, o.fs2);
-                    ++acc.contacts;
-                }
+    for (std::size_t b = 0; b < blocks; ++b) {
+        std::uint32_t own[W];
+        for (int l = 0; l < W; ++l)
+            own[l] = static_cast<std::uint32_t>(b * W + l);
+        const simd::RecordLanes I = simd::loadTransposed(rec, own);
+        const VecD row_length = simd::load(lengths + b * W);
+        VecD fx{}, fy{}, tq{};
+        [[maybe_unused]] VirialLanes acc;
+
+        const std::uint32_t slots = list.blockSlots(b);
+        for (std::uint32_t s = 0; s < slots; ++s) {
+            const std::size_t e = list.blockStart(b) + std::size_t{s} * W;
+            const simd::RecordLanes J = simd::loadTransposed(rec, nbr + e);
+            // LeesEdwardsBox::separation, lane by lane.
+            VecD dy = I.y - J.y;
+            VecD dx = I.x - J.x;
+            const Mask up = dy > half_ly;
+            const Mask down = dy < -half_ly;
+            dy = select(up, dy - ly, select(down, dy + ly, dy));
+            [[maybe_unused]] VecD image_vx{};
+            if constexpr (Sheared) {
+                dx = select(up, dx - offset, select(down, dx + offset, dx));
+                image_vx = select(up, simd::broadcast(image_speed),
+                                  zeroUnless(down, simd::broadcast(-image_speed)));
             }
-        }
-        fx_out[i] = fxi;
-        fy_out[i] = fyi;
-        tq_out[i] = tqi;
-        if constexpr (Sample) sample->store(i, acc);
-    }
-}
+            for (int fold = 0; fold < (Sheared ? 2 : 1); ++fold)
+                dx = select(dx > half_lx, dx - lx, dx);
+            for (int fold = 0; fold < (Sheared ? 2 : 1); ++fold)
+                dx = select(dx < -half_lx, dx + lx, dx);
 
-template <class Cohesion, class Damping, class Friction, bool UpdateHistory>
-void computePairForcesOnce(const ContactLaw<Cohesion, Damping, Friction>& law, Particles& p,
-                           const LeesEdwardsBox& box, NeighborList& list) {
-    const PairInputs<Friction> in(p, list);
-    const std::size_t n = p.size();
-    const double* __restrict x = in.x;
-    const double* __restrict y = in.y;
-    const double* __restrict vx = in.vx;
-    const double* __restrict vy = in.vy;
-    const double* __restrict w = in.w;
-    const double* __restrict rad = in.rad;
-    const double* __restrict mass = in.mass;
-    const std::uint32_t* __restrict row = in.row;
-    const std::uint32_t* __restrict nbr = in.nbr;
-    const std::uint32_t* __restrict partner = list.partners().data();
-    NeighborList::PairResults& out = list.pairResults();
-    double* __restrict out_fx = out.fx.data();
-    double* __restrict out_fy = out.fy.data();
-    double* __restrict out_tq = out.torque.data();
-
-    // Each slot is written by exactly one pair evaluation (the lower index's), so threads never
-    // share a slot; the sums below start only when every slot is written. Contiguous halves per
-    // thread: with ids in spatial order (as the preparation numbers them) each particle owns about
-    // half its pairs and the writes into other rows stay near the seam.
-#pragma omp parallel
-    {
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-            const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
-            const double radi = rad[i], mi = mass[i];
-            for (std::uint32_t slot = row[i]; slot < row[i + 1]; ++slot) {
-                const std::uint32_t j = nbr[slot];
-                if (j < i) continue;
-                const Separation s = box.separation(xi, yi, x[j], y[j]);
-                double* sx = in.springX(slot);
-                double* sy = in.springY(slot);
-                const PairOutcome o = evaluatePair<Cohesion, Damping, Friction, UpdateHistory>(
-                    law, s, radi, rad[j], vxi, vyi, wi, vx[j], vy[j], w[j], mi, mass[j], sx, sy);
-                const std::uint32_t back = partner[slot];
+            const VecD rsq = dx * dx + dy * dy;
+            const VecD radsum = I.radius + J.radius;
+            const Mask valid = static_cast<double>(s) < row_length;
+            const Mask contact = valid & (rsq < radsum * radsum);
+            [[maybe_unused]] Mask shell{};
+            Mask active = contact;
+            if constexpr (Cohesion::enabled) {
+                const VecD lc = law.cohesion.cutoff(radsum);
+                shell = valid & ~contact & (rsq < lc * lc);
+                active |= shell;
+            }
+            if (!simd::any(active)) {
+                // Nothing touches: the pairs that just separated forget their springs.
                 if constexpr (Friction::hasHistory) {
-                    *in.springX(back) = o.contact ? -*sx : 0.0;
-                    *in.springY(back) = o.contact ? -*sy : 0.0;
+                    simd::store(hist_x + e, VecD{});
+                    simd::store(hist_y + e, VecD{});
                 }
-                out_fx[slot] = o.fx;
-                out_fy[slot] = o.fy;
-                out_fx[back] = -o.fx;
-                out_fy[back] = -o.fy;
-                const bool torque = Friction::hasHistory && o.contact;
-                out_tq[slot] = torque ? radi * o.tor3 : 0.0;
-                out_tq[back] = torque ? rad[j] * o.tor3 : 0.0;
+                continue;
+            }
+            // Idle lanes get r = 1 so that no lane divides by zero.
+            const VecD rsq_safe = select(active, rsq, simd::broadcast(1.0));
+            const VecD r = simd::sqrt(rsq_safe);
+            const VecD rinv = 1.0 / r;
+            const VecD rsqinv = 1.0 / rsq_safe;
+
+            // Overlapping pairs: elastic repulsion, normal damping, friction. The image's extra
+            // vx is subtracted last so that the (j, i) evaluation is the exact negation.
+            VecD vr1 = I.vx - J.vx;
+            if constexpr (Sheared) vr1 = vr1 - image_vx;
+            const VecD vr2 = I.vy - J.vy;
+            const VecD vnnr = vr1 * dx + vr2 * dy;
+            const VecD elastic = law.normal.forceOverR(radsum, r, rinv);
+            [[maybe_unused]] VecD damp{};
+            if constexpr (Damping::enabled) {
+                const VecD m_red = I.mass * J.mass / (I.mass + J.mass);
+                damp = law.damping.dampOverR(m_red, vnnr, rsqinv);
+            }
+            const VecD ccel = Damping::enabled ? elastic - damp : elastic;
+            VecD fcx = dx * ccel, fcy = dy * ccel;
+            [[maybe_unused]] VecD fs1{}, fs2{};
+            if constexpr (Friction::hasHistory) {
+                const VecD vn1 = dx * vnnr * rsqinv;
+                const VecD vn2 = dy * vnnr * rsqinv;
+                const VecD vt1 = vr1 - vn1;
+                const VecD vt2 = vr2 - vn2;
+                const VecD wr3 = (I.radius * I.omega + J.radius * J.omega) * rinv;
+                const VecD vtr1 = vt1 + dy * wr3;
+                const VecD vtr2 = vt2 - dx * wr3;
+                VecD sx = simd::load(hist_x + e), sy = simd::load(hist_y + e);
+                law.friction.template apply<UpdateHistory>(dx, dy, r, rsqinv, vtr1, vtr2, ccel, sx,
+                                                           sy, fs1, fs2);
+                simd::store(hist_x + e, zeroUnless(contact, sx));
+                simd::store(hist_y + e, zeroUnless(contact, sy));
+                const VecD tor3 = rinv * (dx * fs2 - dy * fs1);
+                tq -= zeroUnless(contact, I.radius * tor3);
+                fcx = fcx + fs1;
+                fcy = fcy + fs2;
+            }
+            VecD pair_fx = zeroUnless(contact, fcx), pair_fy = zeroUnless(contact, fcy);
+            [[maybe_unused]] VecD shell_fx{}, shell_fy{};
+            if constexpr (Cohesion::enabled) {
+                const VecD shell_ccel = law.cohesion.shellForce(radsum, r) * rinv;
+                shell_fx = zeroUnless(shell, dx * shell_ccel);
+                shell_fy = zeroUnless(shell, dy * shell_ccel);
+                pair_fx = select(shell, shell_fx, pair_fx);
+                pair_fy = select(shell, shell_fy, pair_fy);
+            }
+            fx += pair_fx;
+            fy += pair_fy;
+
+            if constexpr (Sample) {
+                acc.add(VirialPart::Repulsive, dx, dy, zeroUnless(contact, dx * elastic),
+                        zeroUnless(contact, dy * elastic));
+                if constexpr (Cohesion::enabled)
+                    acc.add(VirialPart::Attractive, dx, dy, shell_fx, shell_fy);
+                if constexpr (Damping::enabled)
+                    acc.add(VirialPart::Dissipative, dx, dy, zeroUnless(contact, -(dx * damp)),
+                            zeroUnless(contact, -(dy * damp)));
+                if constexpr (Friction::hasHistory)
+                    acc.add(VirialPart::Tangential, dx, dy, zeroUnless(contact, fs1),
+                            zeroUnless(contact, fs2));
+                acc.contacts += zeroUnless(contact, simd::broadcast(1.0));
             }
         }
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-            double fxi = 0.0, fyi = 0.0, tqi = 0.0;
-            for (std::uint32_t slot = row[i]; slot < row[i + 1]; ++slot) {
-                fxi += out_fx[slot];
-                fyi += out_fy[slot];
-                tqi -= out_tq[slot];
-            }
-            p.fx[i] = fxi;
-            p.fy[i] = fyi;
-            p.torque[i] = tqi;
+        for (int l = 0; l < W; ++l) {
+            const std::size_t k = b * W + l;
+            if (k >= n) break;
+            const std::uint32_t i = order[k];
+            p.fx[i] = fx[l];
+            p.fy[i] = fy[l];
+            p.torque[i] = tq[l];
+            if constexpr (Sample) sample->store(i, acc.lane(l));
         }
     }
 }

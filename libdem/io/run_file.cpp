@@ -1,11 +1,13 @@
 #include "libdem/io/run_file.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fcntl.h>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -61,6 +63,21 @@ void validateParticles(const Particles& p, const std::string& path, const std::s
                            p.torque[i]))
             bad("a non-finite position, velocity, spin, force or torque");
     }
+    // Two disks at one point cannot be a state of the model; it is what a zeroed block (whose
+    // Fletcher-32 checksum is zero too, so HDF5 accepts it) reads back as.
+    std::vector<std::size_t> by_position(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        by_position[i] = i;
+    auto key = [&](std::size_t i) { return std::pair{p.x[i], p.y[i]}; };
+    std::sort(by_position.begin(), by_position.end(),
+              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    for (std::size_t k = 1; k < by_position.size(); ++k) {
+        const std::size_t a = by_position[k - 1], b = by_position[k];
+        if (key(a) == key(b))
+            throw h5::H5Error(path + ": " + where + ": particles id " + std::to_string(p.id[a]) +
+                              " and " + std::to_string(p.id[b]) +
+                              " are at the same position (damaged file?)");
+    }
 }
 
 /// The time-independent particle data (id, species, diameter, mass), sized for a frame or
@@ -83,6 +100,13 @@ Particles readStaticParticles(hid_t f, const std::string& path) {
         p.mass[i] = mass[i];
     }
     return p;
+}
+
+/// Schema 1.1: the neighbour list of each checkpoint.
+void createNeighborListSeries(hid_t checkpoints, std::size_t n) {
+    h5::Series::create(checkpoints, "list_build_step", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(checkpoints, "list_build_box", H5T_NATIVE_DOUBLE, {2}, 64);
+    h5::Series::create(checkpoints, "list_positions", H5T_NATIVE_DOUBLE, {n, 4}, 1);
 }
 
 } // namespace
@@ -249,6 +273,7 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     h5::Series::create(cp.id(), "frames", H5T_NATIVE_INT64, {}, 64);
     h5::Series::create(cp.id(), "samples", H5T_NATIVE_INT64, {}, 64);
     h5::Series::createStrings(cp.id(), "parameters", kTextWidth);
+    createNeighborListSeries(cp.id(), n);
 
     h5::Handle ev = h5::createGroup(f, "events");
     h5::Series::create(ev.id(), "step", H5T_NATIVE_INT64, {}, 256);
@@ -293,6 +318,14 @@ void RunFileWriter::openSeries() {
                              "frames", "samples"})
         checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_INT64);
     checkpoint_series_["parameters"] = h5::Series::openStrings(f, cp + "parameters");
+    // 1.1: the neighbour list of each checkpoint. A 1.0 file continued by a restart keeps its
+    // version and layout (its checkpoints hold no list; restarts from them build afresh).
+    if (h5::exists(f, cp + "list_build_step")) {
+        checkpoint_series_["list_build_step"] =
+            h5::Series::open(f, cp + "list_build_step", H5T_NATIVE_INT64);
+        for (const char* name : {"list_build_box", "list_positions"})
+            checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    }
     event_series_["step"] = h5::Series::open(f, "/events/step", H5T_NATIVE_INT64);
     event_series_["time"] = h5::Series::open(f, "/events/time", H5T_NATIVE_DOUBLE);
     for (const char* name : kEventStrings)
@@ -375,6 +408,21 @@ void RunFileWriter::appendEvent(std::int64_t step, double time, const std::strin
     event_series_.at("detail").appendString(detail_json);
 }
 
+void RunFileWriter::appendNeighborList(const NeighborList::BuildRecord& list) {
+    auto& cs = checkpoint_series_;
+    cs.at("list_build_step").append(&list.step);
+    const double list_box[2] = {list.offset, list.strain};
+    cs.at("list_build_box").append(list_box);
+    std::vector<double> positions(n_ * 4);
+    for (std::size_t i = 0; i < n_; ++i) {
+        positions[4 * i] = list.x[i];
+        positions[4 * i + 1] = list.y[i];
+        positions[4 * i + 2] = list.ref_x[i];
+        positions[4 * i + 3] = list.ref_y[i];
+    }
+    cs.at("list_positions").append(positions.data());
+}
+
 std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunParameters& params) {
     const Particles& p = sim.particles();
     const LeesEdwardsBox& box = sim.box();
@@ -430,6 +478,8 @@ std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunPar
     cs.at("frames").append(&frames);
     cs.at("samples").append(&samples);
     cs.at("parameters").appendString(parametersToText(params));
+    if (cs.count("list_build_step")) appendNeighborList(sim.neighborList().buildRecord());
+
     appendEvent(step, time, "checkpoint",
                 "{\"checkpoint\": " + std::to_string(index) +
                     ", \"contacts\": " + std::to_string(count) + "}");
@@ -561,6 +611,41 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
         c.parameters = parametersFromText(params[k]);
     } catch (const std::exception& e) {
         throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " parameters: " + e.what());
+    }
+    if (h5::exists(f, cp + "list_build_step")) {
+        const std::int64_t build_step = h5::readIntRows(f, cp + "list_build_step", k, 1).at(0);
+        {
+            const std::string where = path_ + ": checkpoint " + std::to_string(k);
+            if (build_step < 0 || build_step > c.step)
+                throw h5::H5Error(where + " has a neighbour list built at step " +
+                                  std::to_string(build_step) + " (damaged file?)");
+            const std::vector<double> lb = h5::readDoubleRows(f, cp + "list_build_box", k, 1);
+            const std::vector<double> lp = h5::readDoubleRows(f, cp + "list_positions", k, 1);
+            if (lb.size() != 2 || lp.size() != 4 * n)
+                throw h5::H5Error(where + ": neighbour-list record has the wrong shape");
+            for (double v : lb)
+                if (!std::isfinite(v))
+                    throw h5::H5Error(where + " has a non-finite neighbour-list box (damaged?)");
+            for (double v : lp)
+                if (!std::isfinite(v))
+                    throw h5::H5Error(where +
+                                      " has non-finite neighbour-list positions (damaged?)");
+            NeighborList::BuildRecord r;
+            r.step = build_step;
+            r.offset = lb[0];
+            r.strain = lb[1];
+            r.x.resize(n);
+            r.y.resize(n);
+            r.ref_x.resize(n);
+            r.ref_y.resize(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                r.x[i] = lp[4 * i];
+                r.y[i] = lp[4 * i + 1];
+                r.ref_x[i] = lp[4 * i + 2];
+                r.ref_y[i] = lp[4 * i + 3];
+            }
+            c.neighbor_list = std::move(r);
+        }
     }
     c.frames = h5::readIntRows(f, cp + "frames", k, 1).at(0);
     c.samples = h5::readIntRows(f, cp + "samples", k, 1).at(0);

@@ -13,13 +13,14 @@
 #include "libdem/sim/simulation.hpp"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace dem {
 
 inline constexpr int kSchemaMajor = 1;
-inline constexpr int kSchemaMinor = 0;
+inline constexpr int kSchemaMinor = 1;
 inline constexpr const char* kParticleGroup = "/particles/all";
 
 struct RunFileMetadata {
@@ -37,6 +38,8 @@ struct Checkpoint {
     Particles particles; ///< positions, velocities, spins, forces and torques of `step`
     LeesEdwardsBox box;  ///< geometry, rate, dt, step and reference point
     std::vector<ContactRecord> contacts;
+    /// The neighbour list in use (schema 1.1); absent in 1.0 files, where a restart builds afresh.
+    std::optional<NeighborList::BuildRecord> neighbor_list;
     RunParameters parameters; ///< in force for the segment that ends at this checkpoint
     std::int64_t frames = 0;  ///< frame rows committed with it
     std::int64_t samples = 0; ///< observable rows committed with it
@@ -86,6 +89,7 @@ public:
     std::string workPath() const { return path_ + ".partial"; }
 
 private:
+    void appendNeighborList(const NeighborList::BuildRecord& list);
     RunFileWriter(std::string path, h5::Handle file);
     void openSeries();
     void closeSeries();

@@ -28,9 +28,8 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
     return 2.0 * std::sqrt(max_sq) + offset_change > skin_;
 }
 
-void NeighborList::collectCandidates(const Particles& p, const LeesEdwardsBox& box,
-                                     std::vector<std::uint32_t>& row_start,
-                                     std::vector<std::uint32_t>& neighbors) const {
+void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
+                               std::vector<std::vector<Candidate>>& rows) {
     const std::size_t n = p.size();
     const double range = listRange();
     const double range_sq = range * range;
@@ -40,25 +39,34 @@ void NeighborList::collectCandidates(const Particles& p, const LeesEdwardsBox& b
                                     " is smaller than twice the list range " +
                                     std::to_string(range) + " (interaction range + skin)");
     }
-    row_start.assign(n + 1, 0);
-    neighbors.clear();
     const int ncx = static_cast<int>(std::floor(box.lx() / range));
     const int ncy = static_cast<int>(std::floor(box.ly() / range));
+    rows.resize(n);
 
-    auto accept = [&](std::size_t i, std::size_t j, std::vector<std::uint32_t>& row) {
+    auto accept = [&](std::size_t i, std::uint32_t j, std::vector<Candidate>& row) {
         const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
-        if (s.dx * s.dx + s.dy * s.dy < range_sq) row.push_back(static_cast<std::uint32_t>(j));
+        const double rsq = s.dx * s.dx + s.dy * s.dy;
+        if (rsq < range_sq) row.push_back({rsq, p.id[j], j});
+    };
+    // Closest first; equal distances by id, so the order depends on the positions alone.
+    auto finish = [](std::vector<Candidate>& row) {
+        std::sort(row.begin(), row.end(), [](const Candidate& a, const Candidate& b) {
+            return a.rsq != b.rsq ? a.rsq < b.rsq : a.id < b.id;
+        });
+        row.erase(std::unique(row.begin(), row.end(),
+                              [](const Candidate& a, const Candidate& b) { return a.j == b.j; }),
+                  row.end());
     };
 
-    std::vector<std::uint32_t> row;
+    order_.resize(n);
     if (ncx < 3 || ncy < 3) {
-        // Too few cells for a 3x3 stencil without double counting: all pairs.
-        for (std::size_t i = 0; i < n; ++i) {
-            row.clear();
+        // Too few cells for a 3x3 stencil without double counting: all pairs, storage order.
+        for (std::size_t k = 0; k < n; ++k) {
+            order_[k] = static_cast<std::uint32_t>(k);
+            rows[k].clear();
             for (std::size_t j = 0; j < n; ++j)
-                if (j != i) accept(i, j, row);
-            neighbors.insert(neighbors.end(), row.begin(), row.end());
-            row_start[i + 1] = static_cast<std::uint32_t>(neighbors.size());
+                if (j != k) accept(k, static_cast<std::uint32_t>(j), rows[k]);
+            finish(rows[k]);
         }
         return;
     }
@@ -74,7 +82,8 @@ void NeighborList::collectCandidates(const Particles& p, const LeesEdwardsBox& b
         return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / wy)), 0, ncy - 1);
     };
 
-    // Counting sort of particles into cells; each cell's members stay in ascending index order.
+    // Counting sort of particles into cells (row-major, each cell in ascending storage index); the
+    // sorted members are the kernel order.
     std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(ncx) * ncy + 1, 0);
     std::vector<int> cell_of(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -83,12 +92,14 @@ void NeighborList::collectCandidates(const Particles& p, const LeesEdwardsBox& b
     }
     for (std::size_t c = 0; c + 1 < cell_start.size(); ++c)
         cell_start[c + 1] += cell_start[c];
-    std::vector<std::uint32_t> members(n);
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-        members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+        order_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t i = order_[k];
+        std::vector<Candidate>& row = rows[k];
         row.clear();
         const int cyi = cellY(p.y[i]);
         for (int drow = -1; drow <= 1; ++drow) {
@@ -108,64 +119,122 @@ void NeighborList::collectCandidates(const Particles& p, const LeesEdwardsBox& b
                 int cx = c % ncx;
                 if (cx < 0) cx += ncx;
                 const int cell = cy * ncx + cx;
-                for (std::uint32_t k = cell_start[cell]; k < cell_start[cell + 1]; ++k) {
-                    const std::uint32_t j = members[k];
+                for (std::uint32_t m = cell_start[cell]; m < cell_start[cell + 1]; ++m) {
+                    const std::uint32_t j = order_[m];
                     if (j != i) accept(i, j, row);
                 }
             }
         }
-        std::sort(row.begin(), row.end());
-        row.erase(std::unique(row.begin(), row.end()), row.end());
-        neighbors.insert(neighbors.end(), row.begin(), row.end());
-        row_start[i + 1] = static_cast<std::uint32_t>(neighbors.size());
+        finish(row);
     }
 }
 
 void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
-    std::vector<std::uint32_t> new_start;
-    std::vector<std::uint32_t> new_neighbors;
-    collectCandidates(p, box, new_start, new_neighbors);
+    const std::size_t n = p.size();
+    // Springs of the old list by storage index, only the non-zero ones (the contacts).
+    struct Spring {
+        std::uint32_t j;
+        double sx, sy;
+    };
+    std::vector<std::uint32_t> old_first;
+    std::vector<Spring> old_springs;
+    if (keep_history_ && position_.size() == n) {
+        old_first.assign(n + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Row r = row(i);
+            for (std::uint32_t s = 0; s < r.count; ++s) {
+                const std::uint32_t e = r.entry(s);
+                if (history_.sx[e] != 0.0 || history_.sy[e] != 0.0)
+                    old_springs.push_back({neighbor(e), history_.sx[e], history_.sy[e]});
+            }
+            old_first[i + 1] = static_cast<std::uint32_t>(old_springs.size());
+        }
+    }
 
+    collectRows(p, box, rows_);
+    const std::size_t blocks = (n + kLanes - 1) / kLanes;
+    const std::size_t padded = blocks * kLanes;
+    position_.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+        position_[order_[k]] = static_cast<std::uint32_t>(k);
+    order_.resize(padded, order_[n - 1]);
+    length_.assign(padded, 0.0);
+    block_slots_.assign(blocks, 0);
+    block_start_.assign(blocks, 0);
+    entry_count_ = 0;
+    std::uint32_t total = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+        std::size_t longest = 0;
+        for (std::size_t k = b * kLanes; k < std::min(n, (b + 1) * kLanes); ++k) {
+            longest = std::max(longest, rows_[k].size());
+            length_[k] = static_cast<double>(rows_[k].size());
+            entry_count_ += rows_[k].size();
+        }
+        block_slots_[b] = static_cast<std::uint32_t>(longest);
+        block_start_[b] = total;
+        total += static_cast<std::uint32_t>(longest * kLanes);
+    }
+    slot_neighbor_.resize(total);
     if (keep_history_) {
-        TangentialHistory carried;
-        carried.sx.assign(new_neighbors.size(), 0.0);
-        carried.sy.assign(new_neighbors.size(), 0.0);
-        const bool had_list = row_start_.size() == new_start.size();
-        if (had_list) {
-            for (std::size_t i = 0; i + 1 < new_start.size(); ++i) {
-                std::uint32_t a = row_start_[i];
-                const std::uint32_t a_end = row_start_[i + 1];
-                for (std::uint32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
-                    while (a < a_end && neighbors_[a] < new_neighbors[b])
-                        ++a;
-                    if (a < a_end && neighbors_[a] == new_neighbors[b]) {
-                        carried.sx[b] = history_.sx[a];
-                        carried.sy[b] = history_.sy[a];
-                    }
+        history_.sx.assign(total, 0.0);
+        history_.sy.assign(total, 0.0);
+    }
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+        for (std::size_t lane = 0; lane < kLanes; ++lane) {
+            const std::size_t k = b * kLanes + lane;
+            const std::size_t len = k < n ? rows_[k].size() : 0;
+            for (std::size_t s = 0; s < block_slots_[b]; ++s) {
+                const std::size_t e = block_start_[b] + s * kLanes + lane;
+                slot_neighbor_[e] =
+                    s < len ? position_[rows_[k][s].j] : static_cast<std::uint32_t>(k);
+            }
+            if (old_first.empty() || k >= n) continue;
+            const std::uint32_t i = order_[k];
+            for (std::size_t s = 0; s < len; ++s) {
+                const std::uint32_t j = rows_[k][s].j;
+                for (std::uint32_t o = old_first[i]; o < old_first[i + 1]; ++o) {
+                    if (old_springs[o].j != j) continue;
+                    const std::size_t e = block_start_[b] + s * kLanes + lane;
+                    history_.sx[e] = old_springs[o].sx;
+                    history_.sy[e] = old_springs[o].sy;
                 }
             }
         }
-        history_ = std::move(carried);
     }
-    row_start_ = std::move(new_start);
-    neighbors_ = std::move(new_neighbors);
-    // Rows are sorted and the list is symmetric: the reverse slot is a binary search away.
-    partner_.resize(neighbors_.size());
-    for (std::size_t i = 0; i + 1 < row_start_.size(); ++i)
-        for (std::uint32_t s = row_start_[i]; s < row_start_[i + 1]; ++s) {
-            const std::uint32_t j = neighbors_[s];
-            const auto first = neighbors_.begin() + row_start_[j],
-                       last = neighbors_.begin() + row_start_[j + 1];
-            partner_[s] = static_cast<std::uint32_t>(
-                std::lower_bound(first, last, static_cast<std::uint32_t>(i)) - neighbors_.begin());
-        }
-    pair_results_.fx.assign(neighbors_.size(), 0.0);
-    pair_results_.fy.assign(neighbors_.size(), 0.0);
-    pair_results_.torque.assign(neighbors_.size(), 0.0);
+    build_x_ = p.x;
+    build_y_ = p.y;
+    build_step_ = box.step();
+    build_offset_ = box.offset();
+    build_strain_ = box.strain();
     ref_x_ = p.x;
     ref_y_ = p.y;
     ref_unwrapped_offset_ = box.strain() * box.ly();
     ++builds_;
+}
+
+NeighborList::BuildRecord NeighborList::buildRecord() const {
+    return {build_step_, build_offset_, build_strain_, build_x_, build_y_, ref_x_, ref_y_};
+}
+
+void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
+                           const BuildRecord& record) {
+    const std::size_t n = p.size();
+    if (record.x.size() != n || record.y.size() != n || record.ref_x.size() != n ||
+        record.ref_y.size() != n)
+        throw std::invalid_argument("neighbour-list record holds " +
+                                    std::to_string(record.x.size()) + " positions for " +
+                                    std::to_string(n) + " particles");
+    Particles at_build = p;
+    at_build.x = record.x;
+    at_build.y = record.y;
+    LeesEdwardsBox box_at_build = box;
+    box_at_build.setReference(record.step, record.offset, record.strain);
+    box_at_build.setStep(record.step);
+    position_.clear(); // no springs to carry: they are imported afterwards
+    build(at_build, box_at_build);
+    ref_x_ = record.ref_x;
+    ref_y_ = record.ref_y;
 }
 
 } // namespace dem
@@ -177,11 +246,13 @@ std::vector<ContactRecord> exportHistory(const NeighborList& list, const Particl
     if (!list.keepsHistory()) return out;
     const TangentialHistory& h = list.history();
     for (std::size_t i = 0; i < list.particleCount(); ++i) {
-        for (std::uint32_t slot = list.rowBegin(i); slot < list.rowEnd(i); ++slot) {
-            const std::uint32_t j = list.neighbor(slot);
+        const NeighborList::Row r = list.row(i);
+        for (std::uint32_t s = 0; s < r.count; ++s) {
+            const std::uint32_t e = r.entry(s);
+            const std::uint32_t j = list.neighbor(e);
             if (p.id[j] <= p.id[i]) continue;
-            if (h.sx[slot] == 0.0 && h.sy[slot] == 0.0) continue;
-            out.push_back({p.id[i], p.id[j], h.sx[slot], h.sy[slot]});
+            if (h.sx[e] == 0.0 && h.sy[e] == 0.0) continue;
+            out.push_back({p.id[i], p.id[j], h.sx[e], h.sy[e]});
         }
     }
     std::sort(out.begin(), out.end(), [](const ContactRecord& a, const ContactRecord& b) {
@@ -203,20 +274,17 @@ void importHistory(NeighborList& list, const Particles& p,
                                      std::to_string(id));
         return static_cast<std::size_t>(it - p.id.begin());
     };
-    auto slotOf = [&](std::size_t i, std::size_t j) -> std::uint32_t {
-        const auto& nb = list.neighbors();
-        auto first = nb.begin() + list.rowBegin(i), last = nb.begin() + list.rowEnd(i);
-        auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(j));
-        if (it == last || *it != j)
-            throw std::runtime_error("contact history pair (" + std::to_string(p.id[i]) + ", " +
-                                     std::to_string(p.id[j]) +
-                                     ") is not within the interaction range");
-        return static_cast<std::uint32_t>(it - nb.begin());
+    auto entryOf = [&](std::size_t i, std::size_t j) -> std::uint32_t {
+        const NeighborList::Row r = list.row(i);
+        for (std::uint32_t s = 0; s < r.count; ++s)
+            if (list.neighbor(r.entry(s)) == j) return r.entry(s);
+        throw std::runtime_error("contact history pair (" + std::to_string(p.id[i]) + ", " +
+                                 std::to_string(p.id[j]) + ") is not within the interaction range");
     };
     TangentialHistory& h = list.history();
     for (const ContactRecord& r : records) {
         const std::size_t i = indexOf(r.id_i), j = indexOf(r.id_j);
-        const std::uint32_t a = slotOf(i, j), b = slotOf(j, i);
+        const std::uint32_t a = entryOf(i, j), b = entryOf(j, i);
         h.sx[a] = r.sx;
         h.sy[a] = r.sy;
         h.sx[b] = -r.sx;

@@ -1,10 +1,19 @@
 #pragma once
-// Full Verlet list (each pair stored from both sides) built from a Lees-Edwards-aware cell list.
-// Each particle's neighbours are sorted by storage index, so force sums run in a canonical order
-// that does not depend on when the list was built: a restarted run and an uninterrupted one sum
-// the same terms in the same order. The tangential history lives beside the list entries and is
-// carried across rebuilds by a merge of the two sorted neighbour rows.
+// Full Verlet list (each pair stored from both sides) built from a Lees-Edwards-aware cell list,
+// laid out for the SIMD pair kernel:
+//  - kernel order: particles are visited in cell order (rows of cells, bottom to top), so blocks of
+//    kLanes consecutive particles are spatial neighbours whatever the storage (id) order;
+//  - slot-major rows: entry (block b, slot s, lane l) is the s-th neighbour of the block's l-th
+//    particle, so one slot of a block is kLanes consecutive indices and kLanes springs;
+//  - each row is sorted closest first (at build time; ties by id), so the contacts fill the first
+//    slots and a slot where no lane interacts is skipped.
+// Each particle sums its forces in its row order, which is a function of the positions at the last
+// build alone: the result is bitwise independent of the thread count and of the storage order, and
+// a run rebuilt from the same positions (a restart at a checkpoint, where the protocol rebuilds)
+// sums the same terms in the same order. The tangential springs live beside the entries and are
+// carried across rebuilds by matching pairs.
 #include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
 #include <cstdint>
@@ -14,11 +23,13 @@ namespace dem {
 
 /// Tangential spring of a contact as a lab-frame vector (LAMMPS gran/hooke/history convention).
 struct TangentialHistory {
-    std::vector<double> sx, sy; ///< one entry per list slot; zero while the pair is not touching
+    std::vector<double> sx, sy; ///< one entry per list entry; zero while the pair is not touching
 };
 
 class NeighborList {
 public:
+    static constexpr int kLanes = simd::kLanes;
+
     /// `max_range`: the largest interaction distance of any pair (l_c of the largest pair);
     /// `skin`: extra shell, the list stays valid until pairs close in by `skin`.
     NeighborList(double max_range, double skin, bool keep_history);
@@ -36,24 +47,54 @@ public:
         ref_y_[i] += dy;
     }
 
-    std::size_t particleCount() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
-    std::uint32_t rowBegin(std::size_t i) const { return row_start_[i]; }
-    std::uint32_t rowEnd(std::size_t i) const { return row_start_[i + 1]; }
-    std::uint32_t neighbor(std::uint32_t slot) const { return neighbors_[slot]; }
-    std::size_t entryCount() const { return neighbors_.size(); }
-    const std::vector<std::uint32_t>& rowStarts() const { return row_start_; }
-    const std::vector<std::uint32_t>& neighbors() const { return neighbors_; }
+    /// What determines the list: the positions it was built from and the box at that step, plus
+    /// the references the skin criterion measures displacements from (the build positions moved
+    /// with every periodic wrap since). Stored in checkpoints, so a restart rebuilds the very
+    /// list (and summation order) the interrupted run was using.
+    struct BuildRecord {
+        std::int64_t step = 0;
+        double offset = 0.0;              ///< box offset at the build
+        double strain = 0.0;              ///< box strain at the build
+        std::vector<double> x, y;         ///< positions at the build, by storage index
+        std::vector<double> ref_x, ref_y; ///< skin-criterion references now, by storage index
+    };
+    BuildRecord buildRecord() const;
+    /// Rebuild the list a BuildRecord describes (springs start at zero: import them after).
+    /// Throws std::invalid_argument when the record does not fit the particles.
+    void restore(const Particles& p, const LeesEdwardsBox& box, const BuildRecord& record);
+
+    // --- Row access by storage index (observables, files, tests) ---------------------------------
+    /// Entries of particle i's row: first + s * kLanes for s < count, closest first.
+    struct Row {
+        std::uint32_t first;
+        std::uint32_t count;
+        std::uint32_t entry(std::uint32_t s) const { return first + s * kLanes; }
+    };
+    Row row(std::size_t i) const {
+        const std::uint32_t k = position_[i];
+        return {block_start_[k / kLanes] + k % kLanes, static_cast<std::uint32_t>(length_[k])};
+    }
+    /// Storage index of the neighbour held by an entry.
+    std::uint32_t neighbor(std::uint32_t entry) const { return order_[slot_neighbor_[entry]]; }
+    std::size_t particleCount() const { return position_.size(); }
+    /// Number of (i, j) entries, both directions counted.
+    std::size_t entryCount() const { return entry_count_; }
+
+    // --- Kernel layout
+    // ----------------------------------------------------------------------------
+    /// Storage index of the particle at each kernel position; padded to whole blocks by repeating
+    /// the last particle (padding lanes have empty rows).
+    const std::vector<std::uint32_t>& kernelOrder() const { return order_; }
+    std::size_t blockCount() const { return block_slots_.size(); }
+    std::uint32_t blockSlots(std::size_t b) const { return block_slots_[b]; }
+    std::uint32_t blockStart(std::size_t b) const { return block_start_[b]; }
+    /// Kernel position of each entry's neighbour (padding entries hold the lane's own position).
+    const std::uint32_t* slotNeighbors() const { return slot_neighbor_.data(); }
+    /// Row length at each kernel position, as doubles for lane comparisons.
+    const double* rowLengths() const { return length_.data(); }
 
     bool keepsHistory() const { return keep_history_; }
     TangentialHistory& history() { return history_; }
-    /// The slot of the reverse pair: partner(slot of (i, j)) is the slot of (j, i).
-    const std::vector<std::uint32_t>& partners() const { return partner_; }
-    /// Per-slot results of the last once-per-pair evaluation (force on the row's particle and its
-    /// torque decrement), summed by each particle over its row; sized with the list.
-    struct PairResults {
-        std::vector<double> fx, fy, torque;
-    };
-    PairResults& pairResults() { return pair_results_; }
     const TangentialHistory& history() const { return history_; }
 
     std::int64_t buildCount() const { return builds_; }
@@ -61,18 +102,28 @@ public:
     double skin() const { return skin_; }
 
 private:
-    void collectCandidates(const Particles& p, const LeesEdwardsBox& box,
-                           std::vector<std::uint32_t>& row_start,
-                           std::vector<std::uint32_t>& neighbors) const;
+    struct Candidate {
+        double rsq;
+        std::int64_t id;
+        std::uint32_t j;
+    };
+    void collectRows(const Particles& p, const LeesEdwardsBox& box,
+                     std::vector<std::vector<Candidate>>& rows);
 
     double max_range_;
     double skin_;
     bool keep_history_;
-    std::vector<std::uint32_t> row_start_;
-    std::vector<std::uint32_t> neighbors_;
+    std::vector<std::uint32_t> order_;    ///< kernel position -> storage index (padded)
+    std::vector<std::uint32_t> position_; ///< storage index -> kernel position
+    std::vector<std::uint32_t> block_slots_, block_start_;
+    std::vector<std::uint32_t> slot_neighbor_;
+    std::vector<double> length_;
+    std::size_t entry_count_ = 0;
+    std::vector<std::vector<Candidate>> rows_; ///< build scratch, kept for its capacity
     TangentialHistory history_;
-    std::vector<std::uint32_t> partner_;
-    PairResults pair_results_;
+    std::vector<double> build_x_, build_y_;
+    std::int64_t build_step_ = 0;
+    double build_offset_ = 0.0, build_strain_ = 0.0;
     std::vector<double> ref_x_, ref_y_;
     double ref_unwrapped_offset_ = 0.0; ///< rate * Ly * t at the last build
     std::int64_t builds_ = 0;

@@ -94,8 +94,9 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
     long long sign_sum = 0;
     double max_overlap = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-        for (std::uint32_t slot = list.rowBegin(i); slot < list.rowEnd(i); ++slot) {
-            const std::uint32_t j = list.neighbor(slot);
+        const NeighborList::Row row = list.row(i);
+        for (std::uint32_t s_ = 0; s_ < row.count; ++s_) {
+            const std::uint32_t j = list.neighbor(row.entry(s_));
             const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
             const double rsq = s.dx * s.dx + s.dy * s.dy;
             const double radsum = p.radius[i] + p.radius[j];

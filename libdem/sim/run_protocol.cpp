@@ -58,6 +58,7 @@ Simulation restore(const Checkpoint& cp, const RunParameters& params, const Lees
     settings.profile_bins = params.profile_bins;
     settings.max_overlap_fraction = params.overlap_guard;
     Simulation sim(cp.particles, box, params.contact, settings);
+    if (cp.neighbor_list) sim.restoreNeighborList(*cp.neighbor_list);
     if (sim.forceField().needsHistory()) sim.importHistory(cp.contacts);
     return sim;
 }

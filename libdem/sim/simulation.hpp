@@ -45,6 +45,11 @@ public:
     /// Forces and torques of the current state without advancing the springs, as LAMMPS does when
     /// a run starts. Velocities are the full-step ones.
     void setup(bool sample);
+    /// Rebuild the neighbour list a checkpoint recorded (before importHistory): the restarted run
+    /// then sums its forces in the interrupted run's order.
+    void restoreNeighborList(const NeighborList::BuildRecord& record) {
+        list_.restore(particles_, box_, record);
+    }
     /// One velocity Verlet step; `sample` computes the virials and observables at the new step.
     /// Throws NumericalFailure when a position or velocity becomes non-finite, or a sampled
     /// overlap exceeds the guard.

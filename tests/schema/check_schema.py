@@ -47,7 +47,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_SPEC = os.path.normpath(os.path.join(HERE, "..", "..", "schemas", "run-file.md"))
 
 H5MD_VERSION = [1, 1]
-SCHEMA_VERSION = [1, 0]
+SCHEMA_VERSION = [1, 1]
 LEES_EDWARDS_VERSION = [1, 0]
 
 KINDS = {"group", "dataset", "attribute"}

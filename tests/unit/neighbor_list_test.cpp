@@ -98,11 +98,24 @@ std::vector<std::vector<std::uint32_t>> bruteForceRows(const dem::LeesEdwardsBox
     return rows;
 }
 
-std::vector<std::uint32_t> rowOf(const dem::NeighborList& list, std::size_t i) {
-    return {list.neighbors().begin() + list.rowBegin(i), list.neighbors().begin() + list.rowEnd(i)};
+/// Particle i's row in list order (closest first).
+std::vector<std::uint32_t> rowInListOrder(const dem::NeighborList& list, std::size_t i) {
+    std::vector<std::uint32_t> out;
+    const dem::NeighborList::Row r = list.row(i);
+    for (std::uint32_t s = 0; s < r.count; ++s)
+        out.push_back(list.neighbor(r.entry(s)));
+    return out;
 }
 
-/// Asserts the list is exactly the brute-force set, rows strictly ascending, and symmetric.
+/// Particle i's row as a set (ascending storage index).
+std::vector<std::uint32_t> rowOf(const dem::NeighborList& list, std::size_t i) {
+    std::vector<std::uint32_t> out = rowInListOrder(list, i);
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+/// Asserts the list is exactly the brute-force set without duplicates, symmetric, and each row
+/// sorted closest first with ties by id.
 void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& box,
                      const dem::Particles& p) {
     ASSERT_EQ(list.particleCount(), p.size());
@@ -113,7 +126,14 @@ void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& b
         ASSERT_EQ(row, expected[i])
             << "row of particle " << i << " at (" << p.x[i] << ", " << p.y[i] << ")";
         ASSERT_TRUE(std::adjacent_find(row.begin(), row.end(), std::greater_equal<>()) == row.end())
-            << "row " << i << " not strictly ascending";
+            << "row " << i << " holds a neighbour twice";
+        const std::vector<std::uint32_t> listed = rowInListOrder(list, i);
+        for (std::size_t s = 1; s < listed.size(); ++s) {
+            const double before = minimumImageDistance(box, p, i, listed[s - 1]);
+            const double here = minimumImageDistance(box, p, i, listed[s]);
+            // The brute-force distance may differ from the list's in the last bit.
+            ASSERT_LE(before, here + 1e-12) << "row " << i << " not closest first at slot " << s;
+        }
         for (std::uint32_t j : row) {
             const std::vector<std::uint32_t> back = rowOf(list, j);
             ASSERT_TRUE(std::binary_search(back.begin(), back.end(), static_cast<std::uint32_t>(i)))
@@ -202,7 +222,7 @@ TEST(UnitNeighborList, RebuildCarriesHistoryOfSurvivingPairs) {
     dem::Particles p = randomParticles(400, b, 9);
     dem::NeighborList list(kMaxRange, kSkin, true);
     list.build(p, box);
-    ASSERT_EQ(list.history().sx.size(), list.entryCount());
+    ASSERT_GE(list.history().sx.size(), list.entryCount());
 
     // Tag every slot with a value unique to its (i, j).
     auto tag = [](std::size_t i, std::uint32_t j) {
@@ -210,10 +230,11 @@ TEST(UnitNeighborList, RebuildCarriesHistoryOfSurvivingPairs) {
     };
     std::map<std::pair<std::size_t, std::uint32_t>, double> before;
     for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::uint32_t s = list.rowBegin(i); s < list.rowEnd(i); ++s) {
-            list.history().sx[s] = tag(i, list.neighbor(s));
-            list.history().sy[s] = -tag(i, list.neighbor(s));
-            before[{i, list.neighbor(s)}] = tag(i, list.neighbor(s));
+        for (std::uint32_t s = 0; s < list.row(i).count; ++s) {
+            const std::uint32_t e = list.row(i).entry(s);
+            list.history().sx[e] = tag(i, list.neighbor(e));
+            list.history().sy[e] = -tag(i, list.neighbor(e));
+            before[{i, list.neighbor(e)}] = tag(i, list.neighbor(e));
         }
 
     // Move everyone by up to 0.4 (staying in the box) and shear on: some pairs leave, some join.
@@ -226,19 +247,20 @@ TEST(UnitNeighborList, RebuildCarriesHistoryOfSurvivingPairs) {
     box.setStep(9876);
     list.build(p, box);
     expectExactList(list, box, p);
-    ASSERT_EQ(list.history().sx.size(), list.entryCount());
+    ASSERT_GE(list.history().sx.size(), list.entryCount());
 
     int kept = 0, fresh = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::uint32_t s = list.rowBegin(i); s < list.rowEnd(i); ++s) {
-            const auto it = before.find({i, list.neighbor(s)});
+        for (std::uint32_t s = 0; s < list.row(i).count; ++s) {
+            const std::uint32_t e = list.row(i).entry(s);
+            const auto it = before.find({i, list.neighbor(e)});
             if (it != before.end()) {
-                ASSERT_EQ(list.history().sx[s], it->second);
-                ASSERT_EQ(list.history().sy[s], -it->second);
+                ASSERT_EQ(list.history().sx[e], it->second);
+                ASSERT_EQ(list.history().sy[e], -it->second);
                 ++kept;
             } else {
-                ASSERT_EQ(list.history().sx[s], 0.0);
-                ASSERT_EQ(list.history().sy[s], 0.0);
+                ASSERT_EQ(list.history().sx[e], 0.0);
+                ASSERT_EQ(list.history().sy[e], 0.0);
                 ++fresh;
             }
         }
