@@ -95,8 +95,13 @@ struct CoulombFriction {
         }
         fs1 = -(kt * sx);
         fs2 = -(kt * sy);
-        const VecD fs = simd::sqrt(fs1 * fs1 + fs2 * fs2);
+        const VecD fs_sq = fs1 * fs1 + fs2 * fs2;
         const VecD fn = mu * simd::abs(normal_force_over_r * r);
+        // The Coulomb test |f_s| > f_n needs a square root and the truncation a division; most
+        // batches have no lane near the cap, and a margin of 1e-9 on the squares (far above
+        // their rounding) proves it without either. Lanes near the cap take LAMMPS's exact test.
+        if (!simd::any(fs_sq > (1.0 - 1e-9) * (fn * fn))) return;
+        const VecD fs = simd::sqrt(fs_sq);
         const Mask slipping = fs > fn;
         const VecD scale = fn / simd::select(slipping, fs, simd::broadcast(1.0));
         const Mask rescale = slipping & spring_nonzero;

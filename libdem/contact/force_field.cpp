@@ -31,14 +31,15 @@ template <class Friction> Friction makeFriction(const ContactParameters& c, doub
 }
 
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample, bool Update>
-void runKernel(const ForceField& ff, const simd::ParticleRecord* rec, Particles& p,
-               const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample) {
+void runKernel(const ForceField& ff, const simd::ParticleRecord* rec, const double* reduced_mass,
+               Particles& p, const LeesEdwardsBox& box, NeighborList& list,
+               ParticleVirials* sample) {
     const ContactParameters& c = ff.parameters();
     const ContactLaw<Cohesion, Damping, Friction> law{
         LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c), makeDamping<Damping>(c),
         makeFriction<Friction>(c, ff.dt())};
-    computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(law, rec, box, list, p,
-                                                                             sample);
+    computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(law, rec, reduced_mass,
+                                                                             box, list, p, sample);
 }
 
 template <class Cohesion, class Damping, class Friction>
@@ -116,10 +117,27 @@ void ForceField::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& 
         const std::uint32_t i = order[k];
         rec[k] = {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.radius[i], p.mass[i], 0.0};
     }
+    if (params_.hasDamping() && reduced_mass_build_ != list.buildCount()) {
+        // Per list entry, once per build: the kernel then divides only where it must.
+        const std::size_t entries = list.blockCount() == 0
+                                        ? 0
+                                        : list.blockStart(list.blockCount() - 1) +
+                                              list.blockSlots(list.blockCount() - 1) * simd::kLanes;
+        reduced_mass_.assign(entries, 0.0);
+        const std::uint32_t* nbr = list.slotNeighbors();
+        for (std::size_t b = 0; b < list.blockCount(); ++b)
+            for (std::uint32_t s = 0; s < list.blockSlots(b); ++s)
+                for (int l = 0; l < simd::kLanes; ++l) {
+                    const std::size_t e = list.blockStart(b) + s * simd::kLanes + l;
+                    const double mi = rec[b * simd::kLanes + l].mass, mj = rec[nbr[e]].mass;
+                    reduced_mass_[e] = mi * mj / (mi + mj);
+                }
+        reduced_mass_build_ = list.buildCount();
+    }
     // A box that has never been sheared (offset and rate zero) needs no image terms.
     const bool sheared = box.offset() != 0.0 || box.shearRate() != 0.0;
-    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](*this, rec, p, box, list,
-                                                                      sample);
+    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](
+        *this, rec, reduced_mass_.data(), p, box, list, sample);
 }
 
 std::string ForceField::kernelName() const {

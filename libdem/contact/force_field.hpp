@@ -36,14 +36,17 @@ public:
     /// The effects compiled into the selected kernel, e.g. "repulsion+attraction+damping+friction".
     std::string kernelName() const;
 
-    using Kernel = void (*)(const ForceField&, const simd::ParticleRecord*, Particles&,
-                            const LeesEdwardsBox&, NeighborList&, ParticleVirials*);
+    using Kernel = void (*)(const ForceField&, const simd::ParticleRecord*, const double*,
+                            Particles&, const LeesEdwardsBox&, NeighborList&, ParticleVirials*);
 
 private:
     ContactParameters params_;
     double dt_;
     Kernel kernels_[2][2][2]; ///< [sheared][sample][update_history]
     std::vector<simd::ParticleRecord> records_;
+    std::vector<double>
+        reduced_mass_; ///< per list entry, for the list of build reduced_mass_build_
+    std::int64_t reduced_mass_build_ = -1;
 };
 
 } // namespace dem

@@ -52,13 +52,15 @@ struct VirialLanes {
 };
 
 /// Forces and torques on every particle from the list, written into p.fx, p.fy, p.torque (by
-/// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()).
+/// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()),
+/// `reduced_mass` m_i m_j / (m_i + m_j) of every list entry (read only with damping).
 /// Sheared: the box has a non-zero offset or shear rate (otherwise the image terms are skipped).
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample,
           bool UpdateHistory>
 void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
-                        const simd::ParticleRecord* rec, const LeesEdwardsBox& box,
-                        NeighborList& list, Particles& p, ParticleVirials* sample) {
+                        const simd::ParticleRecord* rec, const double* reduced_mass,
+                        const LeesEdwardsBox& box, NeighborList& list, Particles& p,
+                        ParticleVirials* sample) {
     using simd::select;
     using simd::zeroUnless;
     constexpr int W = simd::kLanes;
@@ -137,7 +139,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
             const VecD elastic = law.normal.forceOverR(radsum, r, rinv);
             [[maybe_unused]] VecD damp{};
             if constexpr (Damping::enabled) {
-                const VecD m_red = I.mass * J.mass / (I.mass + J.mass);
+                const VecD m_red = simd::load(reduced_mass + e);
                 damp = law.damping.dampOverR(m_red, vnnr, rsqinv);
             }
             const VecD ccel = Damping::enabled ? elastic - damp : elastic;

@@ -2,13 +2,34 @@
 // Velocity Verlet for translation and rotation of disks, as LAMMPS fix nve/sphere (disc):
 // v += (dt/2) f/m; x += dt v; omega += (dt/2) tau/I before the force evaluation, and
 // v += (dt/2) f/m; omega += (dt/2) tau/I after it. I = m r^2 / 2. Units: sqrt(m0/kn) for dt.
+#include "libdem/box/lees_edwards_box.hpp"
 #include "libdem/state/particles.hpp"
+
+#include <vector>
 
 namespace dem {
 
-/// First half-kick and drift (positions are not wrapped here).
-void kickDrift(Particles& p, double dt);
+/// Per-particle kick factors, computed once per run with LAMMPS's divisions (dtf / m and
+/// dtfrotate / (r^2 m)), so each step multiplies only: the same bits as dividing every step.
+struct KickFactors {
+    double dt = 0.0;
+    std::vector<double> velocity; ///< (dt/2) / m
+    std::vector<double> spin;     ///< (dt/2) / I
+};
+KickFactors kickFactors(const Particles& p, double dt);
+
+/// What the first half of a step found, for the checks that follow it.
+struct DriftOutcome {
+    bool finite = true;               ///< every x, y, vx, vy, omega is finite
+    double max_displacement_sq = 0.0; ///< largest |x - reference|^2
+};
+
+/// First half-kick and drift, then the periodic wrap into `box` (moving each wrapped particle's
+/// reference `ref_x`, `ref_y` with it) and the largest squared displacement from the reference:
+/// one pass over the particles.
+DriftOutcome kickDriftWrap(Particles& p, const KickFactors& k, const LeesEdwardsBox& box,
+                           double* ref_x, double* ref_y);
 /// Second half-kick, with the forces of the new positions.
-void kick(Particles& p, double dt);
+void kick(Particles& p, const KickFactors& k);
 
 } // namespace dem

@@ -7,8 +7,8 @@
 
 namespace dem {
 
-NeighborList::NeighborList(double max_range, double skin, bool keep_history)
-    : max_range_(max_range), skin_(skin), keep_history_(keep_history) {
+NeighborList::NeighborList(double max_range, double skin, bool keep_history, double range_factor)
+    : max_range_(max_range), skin_(skin), range_factor_(range_factor), keep_history_(keep_history) {
     if (!(max_range > 0.0))
         throw std::invalid_argument("neighbour list: interaction range must be > 0");
     if (!(skin >= 0.0)) throw std::invalid_argument("neighbour list: skin must be >= 0");
@@ -23,9 +23,14 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
         const double dy = p.y[i] - ref_y_[i];
         max_sq = std::max(max_sq, dx * dx + dy * dy);
     }
+    return needsRebuildAfter(max_sq, box);
+}
+
+bool NeighborList::needsRebuildAfter(double max_displacement_sq, const LeesEdwardsBox& box) const {
+    if (builds_ == 0) return true;
     // Pairs across the y boundary also slide by the change of the image offset.
     const double offset_change = std::abs(box.strain() * box.ly() - ref_unwrapped_offset_);
-    return 2.0 * std::sqrt(max_sq) + offset_change > skin_;
+    return 2.0 * std::sqrt(max_displacement_sq) + offset_change > skin_;
 }
 
 void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
@@ -46,7 +51,9 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
     auto accept = [&](std::size_t i, std::uint32_t j, std::vector<Candidate>& row) {
         const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
         const double rsq = s.dx * s.dx + s.dy * s.dy;
-        if (rsq < range_sq) row.push_back({rsq, p.id[j], j});
+        if (rsq >= range_sq) return;
+        const double pair_range = pairListRange(p.radius[i], p.radius[j]);
+        if (rsq < pair_range * pair_range) row.push_back({rsq, p.id[j], j});
     };
     // Closest first; equal distances by id, so the order depends on the positions alone.
     auto finish = [](std::vector<Candidate>& row) {

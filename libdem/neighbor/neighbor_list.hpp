@@ -32,11 +32,20 @@ public:
 
     /// `max_range`: the largest interaction distance of any pair (l_c of the largest pair);
     /// `skin`: extra shell, the list stays valid until pairs close in by `skin`.
-    NeighborList(double max_range, double skin, bool keep_history);
+    /// `range_factor` > 0: pair (i, j) interacts up to range_factor * (r_i + r_j) and is listed
+    /// within that plus the skin (as LAMMPS's per-type cutoffs); 0: every pair up to max_range.
+    NeighborList(double max_range, double skin, bool keep_history, double range_factor = 0.0);
 
     /// True when a particle may have entered the interaction range since the last build:
     /// twice the largest displacement plus the Lees-Edwards offset change exceeds the skin.
     bool needsRebuild(const Particles& p, const LeesEdwardsBox& box) const;
+
+    /// The same criterion, given the largest squared displacement from the references (which
+    /// the integrator's drift pass measures on its way).
+    bool needsRebuildAfter(double max_displacement_sq, const LeesEdwardsBox& box) const;
+    /// Displacement references by storage index, for that pass to read and move with wraps.
+    double* referenceX() { return ref_x_.data(); }
+    double* referenceY() { return ref_y_.data(); }
 
     /// Rebuild from the current positions; histories of pairs present in both lists are kept.
     void build(const Particles& p, const LeesEdwardsBox& box);
@@ -98,7 +107,12 @@ public:
     const TangentialHistory& history() const { return history_; }
 
     std::int64_t buildCount() const { return builds_; }
+    /// The largest listing distance (cell size): max_range + skin.
     double listRange() const { return max_range_ + skin_; }
+    /// Listing distance of a pair of radii r_i, r_j.
+    double pairListRange(double radius_i, double radius_j) const {
+        return range_factor_ > 0.0 ? range_factor_ * (radius_i + radius_j) + skin_ : listRange();
+    }
     double skin() const { return skin_; }
 
 private:
@@ -112,6 +126,7 @@ private:
 
     double max_range_;
     double skin_;
+    double range_factor_;
     bool keep_history_;
     std::vector<std::uint32_t> order_;    ///< kernel position -> storage index (padded)
     std::vector<std::uint32_t> position_; ///< storage index -> kernel position

@@ -39,12 +39,14 @@ double maxRadius(const Particles& p) {
 Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactParameters& contact,
                        const SimulationSettings& settings)
     : particles_(validated(std::move(particles))), box_(box), force_field_(contact, box.dt()),
-      settings_(settings), list_(force_field_.interactionRange(maxRadius(particles_)),
-                                 settings.skin, force_field_.needsHistory()) {
+      settings_(settings),
+      list_(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
+            force_field_.needsHistory(), force_field_.parameters().rangeFactor()) {
     profile_.bins =
         settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
     wrapIntoBox();
     list_.build(particles_, box_);
+    kick_factors_ = kickFactors(particles_, box_.dt());
 }
 
 void Simulation::importHistory(const std::vector<ContactRecord>& records) {
@@ -86,13 +88,13 @@ void Simulation::setup(bool sample) {
 }
 
 void Simulation::step(bool sample) {
-    kickDrift(particles_, box_.dt());
     box_.setStep(box_.step() + 1);
-    checkFinite();
-    wrapIntoBox();
-    if (list_.needsRebuild(particles_, box_)) list_.build(particles_, box_);
+    const DriftOutcome drift =
+        kickDriftWrap(particles_, kick_factors_, box_, list_.referenceX(), list_.referenceY());
+    if (!drift.finite) checkFinite();
+    if (list_.needsRebuildAfter(drift.max_displacement_sq, box_)) list_.build(particles_, box_);
     evaluate(sample, true);
-    kick(particles_, box_.dt());
+    kick(particles_, kick_factors_);
     if (sample) {
         observables_ = measure(particles_, box_, list_, virials_, profile_);
         checkOverlap();

@@ -4,6 +4,7 @@
 // kick-drift, wrap, list check, forces (virials only when a sample is due), kick, measurement.
 #include "libdem/box/lees_edwards_box.hpp"
 #include "libdem/contact/force_field.hpp"
+#include "libdem/integrate/velocity_verlet.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/observe/observables.hpp"
 #include "libdem/observe/virial_sample.hpp"
@@ -83,6 +84,7 @@ private:
     ForceField force_field_;
     SimulationSettings settings_;
     NeighborList list_;
+    KickFactors kick_factors_;
     ParticleVirials virials_;
     FlowProfile profile_;
     Observables observables_;

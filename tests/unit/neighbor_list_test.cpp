@@ -88,12 +88,18 @@ double minimumImageDistance(const dem::LeesEdwardsBox& box, const dem::Particles
     return best;
 }
 
+/// Rows within `range` of each particle, or (range_factor > 0) within the pair's own range
+/// range_factor (r_i + r_j) + kSkin.
 std::vector<std::vector<std::uint32_t>> bruteForceRows(const dem::LeesEdwardsBox& box,
-                                                       const dem::Particles& p, double range) {
+                                                       const dem::Particles& p, double range,
+                                                       double range_factor) {
     std::vector<std::vector<std::uint32_t>> rows(p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::size_t j = 0; j < p.size(); ++j)
-            if (j != i && minimumImageDistance(box, p, i, j) < range)
+            if (j != i &&
+                minimumImageDistance(box, p, i, j) <
+                    (range_factor > 0.0 ? range_factor * (p.radius[i] + p.radius[j]) + kSkin
+                                        : range))
                 rows[i].push_back(static_cast<std::uint32_t>(j));
     return rows;
 }
@@ -117,9 +123,9 @@ std::vector<std::uint32_t> rowOf(const dem::NeighborList& list, std::size_t i) {
 /// Asserts the list is exactly the brute-force set without duplicates, symmetric, and each row
 /// sorted closest first with ties by id.
 void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& box,
-                     const dem::Particles& p) {
+                     const dem::Particles& p, double range_factor = 0.0) {
     ASSERT_EQ(list.particleCount(), p.size());
-    const auto expected = bruteForceRows(box, p, list.listRange());
+    const auto expected = bruteForceRows(box, p, list.listRange(), range_factor);
     std::size_t total = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const std::vector<std::uint32_t> row = rowOf(list, i);
@@ -172,6 +178,12 @@ TEST(UnitNeighborList, MatchesBruteForceOnShearedBoxes) {
                 dem::NeighborList list(kMaxRange, kSkin, false);
                 list.build(p, box);
                 expectExactList(list, box, p);
+                // Per-pair ranges (1 + 2a)(r_i + r_j) + skin, as the simulation builds it.
+                const double factor = 1.0 + 2.0 * kAttraction;
+                dem::NeighborList per_pair(kMaxRange, kSkin, false, factor);
+                per_pair.build(p, box);
+                expectExactList(per_pair, box, p, factor);
+                EXPECT_LT(per_pair.entryCount(), list.entryCount());
                 ++configurations;
             }
         }
