@@ -16,6 +16,10 @@ option(DEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 if(DEM_NATIVE)
   add_compile_options(-march=native)
+else()
+  # The kernel's 8-lane vectors are split into SSE2 registers; GCC notes that passing them by value
+  # would differ from an AVX-512 ABI, which does not matter for these inline functions.
+  add_compile_options(-Wno-psabi)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)

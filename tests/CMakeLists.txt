@@ -37,3 +37,6 @@ add_test(NAME interop_h5py_mdanalysis
 
 get_property(dem_script_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${dem_script_tests} PROPERTIES ENVIRONMENT "${DEM_TEST_ENV}")
+add_test(NAME portable_build_matches_native
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/portable/check_portable.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/portable-build)

@@ -53,13 +53,16 @@ def lammps(data, rate, steps, ranks):
     return loop, wall
 
 
-def demsim(sim, data, rate, steps, threads, attraction, work):
+def demsim(sim, data, rate, steps, threads, attraction, work, extra=()):
     out_file = os.path.join(work, "bench-run.h5")
     if os.path.exists(out_file):
         os.remove(out_file)
+    options = {"--sample-interval": str(steps), "--checkpoint-wall": "0"}
+    extra = list(extra)
+    for k in range(0, len(extra), 2):
+        options[extra[k]] = extra[k + 1]
     cmd = [sim, "--from-lammps", data, "--shear-rate", str(rate), "--steps", str(steps), "--threads", str(threads),
-           "--attraction", str(attraction), "--sample-interval", str(steps), "--checkpoint-wall", "0",
-           "--out", out_file]
+           "--attraction", str(attraction), "--out", out_file] + [x for kv in options.items() for x in kv]
     out, wall = run(cmd)
     loop = float(re.search(r"shear: .*?, ([0-9.]+) s \(", out).group(1))
     return loop, wall
@@ -91,15 +94,13 @@ def tile(src, dst, k):
 
 
 WHERE_THE_TIME_GOES = """
-Where the time goes: the pair loop is about 95 % of a step. On steps without a sample each pair
-is evaluated once, and its result and exact negation are written to both particles' rows, which
-are then summed in canonical order: the same bits as evaluating every pair from both sides
-(tested), at half the arithmetic. The preparation numbers particles in spatial order, so rows and
-their partners sit close in memory and each thread's half of the system meets the other's only at
-a seam; a data file in random order runs about as fast on one thread but gains much less from the
-second. Particles drift from that order during long runs (no re-sorting yet), and the largest
-systems pay for it in cache misses. A vectorised (AVX-512, slot-major) form of the same arithmetic
-was built and proven bit-identical, but ran slower on this machine and was not kept.
+Where the time goes: the pair kernel is about 60 % of a step. Particles are visited in cell order
+in blocks of 8 (one per AVX-512 lane) that walk their neighbour rows together; rows are stored
+slot-major and sorted closest first, so a slot where no lane touches is skipped, and every
+particle sums its own forces (no scatter, bitwise the same for any thread count or storage order).
+The neighbour record loads are transposed in registers. The Coulomb cap is first tested on squares,
+so the square root and division run only for batches with a lane near the cap. The rest of a step
+is one fused drift/wrap/displacement pass, the record refresh and the second half-kick.
 """
 
 
@@ -174,6 +175,37 @@ def main():
             print(f"phi {phi} rate {rate:g} a {a:g} threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, "
                   f"dem-sim {r['ours_loop']:.3g} ps/s, ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
 
+    # Only the effects a scene calls for: each variant against the full dry kernel, interleaved.
+    variants = [
+        ("dry: repulsion+damping+friction (reference)", 1e-4, 0.0, []),
+        ("cohesive: + attraction (a = 1e-3)", 1e-4, 1e-3, []),
+        ("frictionless: mu = 0, kt = 0", 1e-4, 0.0, ["--mu", "0", "--kt", "0"]),
+        ("undamped: gamma-n = 0", 1e-4, 0.0, ["--gamma-n", "0"]),
+        ("unsheared box: rate 0 (no image terms)", 0.0, 0.0, []),
+        ("stress sampled every step", 1e-4, 0.0, ["--sample-interval", "1"]),
+        ("stress sampled every 10 steps", 1e-4, 0.0, ["--sample-interval", "10"]),
+    ]
+    effects = {v[0]: [] for v in variants}
+    for _ in range(reps):
+        for name, rate, a, extra in variants:
+            effects[name].append(demsim(sim, data[0.80], rate, steps, 1, a, work, extra)[0])
+    effect_rows = [(name, n * steps / statistics.median(t)) for name, t in effects.items()]
+    for name, ps in effect_rows:
+        print(f"{name}: {ps:.3g} ps/s ({ps / effect_rows[0][1]:.2f} x dry)", flush=True)
+
+    # Output cost: checkpoints and snapshot frames, per write and at the default cadences.
+    out_steps = 4 * steps
+    plain = statistics.median(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work)[0] for _ in range(reps))
+    every = out_steps // 8
+    ckpt = statistics.median(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
+                                    ["--checkpoint-interval", str(every)])[0] for _ in range(reps))
+    frames = statistics.median(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
+                                      ["--frame-interval", str(every)])[0] for _ in range(reps))
+    per_ckpt = max(0.0, ckpt - plain) / 8
+    per_frame = max(0.0, frames - plain) / 8
+    output = dict(plain=plain, steps=out_steps, per_ckpt=per_ckpt, per_frame=per_frame)
+    print(f"checkpoint {1e3 * per_ckpt:.2f} ms each, frame {1e3 * per_frame:.2f} ms each", flush=True)
+
     scaling = []
     base_small = os.path.join(work, "relaxed-0.8-1024.data")
     if not os.path.exists(base_small):
@@ -225,6 +257,22 @@ compare within a row.
                 "| N | steps | ns per particle-step | peak memory per particle [bytes] |\n|---|---|---|---|\n")
         for s in scaling:
             f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['bytes']:.0f} |\n")
+        f.write("\n## Only the effects a scene calls for (one thread, phi = 0.80, rate 1e-4, dem-sim alone)\n\n"
+                "Each combination of effects (attraction, damping, friction, Lees-Edwards image terms, stress\n"
+                "sampling) is its own compiled kernel, chosen once at set-up. The dry scene runs the kernel without\n"
+                "attraction code (`NoCohesion` instantiation: the same machine code a build without attraction\n"
+                "would have). Median of the interleaved repetitions; ratio > 1 is faster than the dry reference.\n\n"
+                "| scene | ps/s | over dry |\n|---|---|---|\n")
+        for name, ps in effect_rows:
+            f.write(f"| {name} | {ps:.3g} | {ps / effect_rows[0][1]:.2f} |\n")
+        default_wall = 600.0
+        f.write(f"\n## Output cost (one thread, N = {n}, {output['steps']} steps)\n\n"
+                f"- one checkpoint (full state, springs, neighbour-list record, commit with fsync and rename): "
+                f"{1e3 * output['per_ckpt']:.1f} ms; at the default cadence (every {default_wall:.0f} s of wall "
+                f"time) that is {100 * output['per_ckpt'] / default_wall:.4f} % of the run\n"
+                f"- one snapshot frame: {1e3 * output['per_frame']:.1f} ms; the default writes frames only at the "
+                f"start and end of a run, so its share is {100 * 2 * output['per_frame'] / max(output['plain'], 1e-9):.2f} % "
+                f"of this {output['steps']}-step run and vanishes for longer ones\n")
         f.write("\n" + targets_section(rows, scaling))
         f.write(WHERE_THE_TIME_GOES)
     print(f"wrote {args.out}")
