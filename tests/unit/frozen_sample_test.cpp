@@ -76,3 +76,55 @@ TEST(UnitFrozenSample, CheckpointRestoresAndContinues) {
 }
 
 } // namespace
+
+namespace {
+
+const std::string kSample11 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.1.h5";
+
+// Guards: the 1.1 sample reads, with the neighbour-list record of every checkpoint; a 1.0
+// checkpoint has none (the documented default).
+TEST(UnitFrozenSample, ReadsSchema11NeighborListRecords) {
+    dem::RunFileReader v10(kSample);
+    EXPECT_FALSE(v10.checkpoint(2).neighbor_list.has_value());
+    dem::RunFileReader file(kSample11);
+    EXPECT_EQ(file.version().major, 1);
+    EXPECT_EQ(file.version().minor, 1);
+    ASSERT_EQ(file.checkpointSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
+    for (std::size_t k = 0; k < file.checkpointSteps().size(); ++k) {
+        const dem::Checkpoint c = file.checkpoint(k);
+        ASSERT_TRUE(c.neighbor_list.has_value()) << "checkpoint " << k;
+        const dem::NeighborList::BuildRecord& r = *c.neighbor_list;
+        EXPECT_LE(r.step, c.step);
+        EXPECT_GE(r.step, 0);
+        ASSERT_EQ(r.x.size(), c.particles.size());
+        for (std::size_t i = 0; i < r.x.size(); ++i) {
+            // The displacement since the build is within the skin (the list was valid).
+            const double dx = c.particles.x[i] - r.ref_x[i], dy = c.particles.y[i] - r.ref_y[i];
+            EXPECT_LT(2.0 * std::sqrt(dx * dx + dy * dy), c.parameters.skin);
+        }
+    }
+}
+
+// Guards: a 1.1 checkpoint restores its list and continues to the next checkpoint (to round-off
+// for later versions' arithmetic; this version's replay is bitwise, see --verify).
+TEST(UnitFrozenSample, Schema11CheckpointRestoresListAndContinues) {
+    dem::RunFileReader file(kSample11);
+    const dem::Checkpoint from = file.checkpoint(2), to = file.checkpoint(3);
+    dem::SimulationSettings settings;
+    settings.skin = to.parameters.skin;
+    dem::LeesEdwardsBox box = to.box;
+    box.setStep(from.step);
+    dem::Simulation sim(from.particles, box, to.parameters.contact, settings);
+    sim.restoreNeighborList(*from.neighbor_list);
+    sim.importHistory(from.contacts);
+    while (sim.stepCount() < to.step)
+        sim.step(false);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < to.particles.size(); ++i) {
+        worst = std::max(worst, std::abs(sim.particles().x[i] - to.particles.x[i]));
+        worst = std::max(worst, std::abs(sim.particles().vx[i] - to.particles.vx[i]));
+    }
+    EXPECT_LT(worst, 1e-12);
+}
+
+} // namespace
