@@ -270,9 +270,10 @@ compare within a row.
                 f"- one checkpoint (full state, springs, neighbour-list record, commit with fsync and rename): "
                 f"{1e3 * output['per_ckpt']:.1f} ms; at the default cadence (every {default_wall:.0f} s of wall "
                 f"time) that is {100 * output['per_ckpt'] / default_wall:.4f} % of the run\n"
-                f"- one snapshot frame: {1e3 * output['per_frame']:.1f} ms; the default writes frames only at the "
-                f"start and end of a run, so its share is {100 * 2 * output['per_frame'] / max(output['plain'], 1e-9):.2f} % "
-                f"of this {output['steps']}-step run and vanishes for longer ones\n")
+                + (f"- one snapshot frame: {1e3 * output['per_frame']:.1f} ms" if output['per_frame'] > 5e-5 else
+                   "- one snapshot frame: below the noise of this measurement (8 frames added no measurable time)")
+                + f"; the default writes frames only at the start and end of a run, so their share vanishes for "
+                  f"runs longer than this {output['steps']}-step one\n")
         f.write("\n" + targets_section(rows, scaling))
         f.write(WHERE_THE_TIME_GOES)
     print(f"wrote {args.out}")
