@@ -14,6 +14,28 @@ namespace {
 
 const std::string kSample = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.0.h5";
 
+/// Restores checkpoint `from` (with its neighbour-list record when `restore_list`), steps to
+/// checkpoint `to`, and returns the largest difference in x and vx from the stored state.
+double continuationError(const dem::RunFileReader& file, std::size_t from_index,
+                         std::size_t to_index, bool restore_list) {
+    const dem::Checkpoint from = file.checkpoint(from_index), to = file.checkpoint(to_index);
+    dem::SimulationSettings settings;
+    settings.skin = to.parameters.skin;
+    dem::LeesEdwardsBox box = to.box;
+    box.setStep(from.step);
+    dem::Simulation sim(from.particles, box, to.parameters.contact, settings);
+    if (restore_list) sim.restoreNeighborList(*from.neighbor_list);
+    sim.importHistory(from.contacts);
+    while (sim.stepCount() < to.step)
+        sim.step(false);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < to.particles.size(); ++i) {
+        worst = std::max(worst, std::abs(sim.particles().x[i] - to.particles.x[i]));
+        worst = std::max(worst, std::abs(sim.particles().vx[i] - to.particles.vx[i]));
+    }
+    return worst;
+}
+
 // Guards: the header of a 1.0 file is accepted and reports its version.
 TEST(UnitFrozenSample, ReadsSchemaVersionAndLayout) {
     dem::RunFileReader file(kSample);
@@ -57,22 +79,8 @@ TEST(UnitFrozenSample, ReadsEventLog) {
 // that later, differently ordered arithmetic still passes; bitwise replay is --verify's job).
 TEST(UnitFrozenSample, CheckpointRestoresAndContinues) {
     dem::RunFileReader file(kSample);
-    const dem::Checkpoint from = file.checkpoint(2), to = file.checkpoint(3);
-    EXPECT_EQ(from.contacts.size(), 47u);
-    dem::SimulationSettings settings;
-    settings.skin = to.parameters.skin;
-    dem::LeesEdwardsBox box = to.box;
-    box.setStep(from.step);
-    dem::Simulation sim(from.particles, box, to.parameters.contact, settings);
-    sim.importHistory(from.contacts);
-    while (sim.stepCount() < to.step)
-        sim.step(false);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < to.particles.size(); ++i) {
-        worst = std::max(worst, std::abs(sim.particles().x[i] - to.particles.x[i]));
-        worst = std::max(worst, std::abs(sim.particles().vx[i] - to.particles.vx[i]));
-    }
-    EXPECT_LT(worst, 1e-12);
+    EXPECT_EQ(file.checkpoint(2).contacts.size(), 47u);
+    EXPECT_LT(continuationError(file, 2, 3, false), 1e-12);
 }
 
 } // namespace
@@ -109,22 +117,7 @@ TEST(UnitFrozenSample, ReadsSchema11NeighborListRecords) {
 // for later versions' arithmetic; this version's replay is bitwise, see --verify).
 TEST(UnitFrozenSample, Schema11CheckpointRestoresListAndContinues) {
     dem::RunFileReader file(kSample11);
-    const dem::Checkpoint from = file.checkpoint(2), to = file.checkpoint(3);
-    dem::SimulationSettings settings;
-    settings.skin = to.parameters.skin;
-    dem::LeesEdwardsBox box = to.box;
-    box.setStep(from.step);
-    dem::Simulation sim(from.particles, box, to.parameters.contact, settings);
-    sim.restoreNeighborList(*from.neighbor_list);
-    sim.importHistory(from.contacts);
-    while (sim.stepCount() < to.step)
-        sim.step(false);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < to.particles.size(); ++i) {
-        worst = std::max(worst, std::abs(sim.particles().x[i] - to.particles.x[i]));
-        worst = std::max(worst, std::abs(sim.particles().vx[i] - to.particles.vx[i]));
-    }
-    EXPECT_LT(worst, 1e-12);
+    EXPECT_LT(continuationError(file, 2, 3, true), 1e-12);
 }
 
 } // namespace
