@@ -25,19 +25,8 @@ template <class Cohesion, class Damping, class Friction> struct ContactLaw {
     Friction friction;
 };
 
-/// Per-lane virial sums of a block, split as VirialAccumulator.
-struct VirialLanes {
-    VecD xx[kVirialPartCount]{}, yy[kVirialPartCount]{}, xy[kVirialPartCount]{},
-        yx[kVirialPartCount]{};
-    VecD contacts{};
-
-    void add(VirialPart part, VecD dx, VecD dy, VecD fx, VecD fy) {
-        const int k = static_cast<int>(part);
-        xx[k] += dx * fx;
-        yy[k] += dy * fy;
-        xy[k] += dx * fy;
-        yx[k] += dy * fx;
-    }
+/// Per-lane virial sums of a block.
+struct VirialLanes : VirialSums<VecD, VecD> {
     VirialAccumulator lane(int l) const {
         VirialAccumulator a;
         for (int k = 0; k < kVirialPartCount; ++k) {

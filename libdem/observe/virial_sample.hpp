@@ -13,12 +13,13 @@ inline constexpr int kVirialPartCount = 4;
 inline constexpr std::array<const char*, kVirialPartCount> kVirialPartNames = {
     "repulsive", "attractive", "dissipative", "tangential"};
 
-/// xx, yy, xy and yx components of r_ij,alpha F_ij,beta for each part.
-struct VirialAccumulator {
-    std::array<double, kVirialPartCount> xx{}, yy{}, xy{}, yx{};
-    int contacts = 0; ///< overlapping pairs r < d_ij
+/// xx, yy, xy and yx components of r_ij,alpha F_ij,beta for each part, and the contact count;
+/// `Real` is double per particle, or a vector of lanes inside the pair kernel.
+template <class Real, class Count> struct VirialSums {
+    std::array<Real, kVirialPartCount> xx{}, yy{}, xy{}, yx{};
+    Count contacts{}; ///< overlapping pairs r < d_ij
 
-    void add(VirialPart part, double dx, double dy, double fx, double fy) {
+    void add(VirialPart part, Real dx, Real dy, Real fx, Real fy) {
         const int k = static_cast<int>(part);
         xx[k] += dx * fx;
         yy[k] += dy * fy;
@@ -26,6 +27,7 @@ struct VirialAccumulator {
         yx[k] += dy * fx;
     }
 };
+using VirialAccumulator = VirialSums<double, int>;
 
 class ParticleVirials {
 public:
