@@ -145,7 +145,7 @@ def main():
     target = "killed.h5"
     p = subprocess.Popen([sim] + long + ["--checkpoint-interval", "300", "--out", target],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    kills = 0
+    kills = restarts = 0
     while kills < args.kills:
         time.sleep(rng.uniform(0.1, 0.5))
         if p.poll() is not None:
@@ -163,6 +163,7 @@ def main():
             ok = f["particles/all/position/value"].shape[0] == f["checkpoints/frames"][-1]
         check(ok, f"after SIGKILL {kills} the file ends at its last checkpoint (step {steps[-1]})")
         p = subprocess.Popen([sim, "--restart", target, "-q"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        restarts += 1
     p.wait()
     check(kills >= 2, f"the run was killed {kills} times (at least 2 needed for the test to mean something)")
     check(p.returncode == 0, f"the run finishes after {kills} SIGKILLs")
@@ -174,8 +175,9 @@ def main():
                   f["observables/shear_stress/value"][:].tobytes() == g["observables/shear_stress/value"][:].tobytes(),
                   "and its observable time series is the same, sample for sample")
         kinds = [e["kind"] for e in events(target, log)]
-        check(kinds.count("restarted") == kills and kinds[-1] == "stopped",
-              f"the event log records every restart ({kinds.count('restarted')} of {kills})")
+        # A kill before the first commit starts the run afresh: only --restart launches log a restart.
+        check(kinds.count("restarted") == restarts and kinds[-1] == "stopped",
+              f"the event log records every restart ({kinds.count('restarted')} of {restarts})")
     check(not os.path.exists(target + ".partial"), "no working copy is left behind")
 
     # SIGTERM and SIGINT: checkpoint, clean exit with 128 + signal; the restart continues exactly
