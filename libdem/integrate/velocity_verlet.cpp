@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dem {
 namespace {
@@ -29,24 +30,52 @@ DriftOutcome kickDriftWrap(Particles& p, const KickFactors& k, const LeesEdwards
     const double dt = k.dt;
     const double xlo = box.xlo(), xhi = box.xlo() + box.lx();
     const double ylo = box.ylo(), yhi = box.ylo() + box.ly();
-    bool finite = true;
+    double* __restrict x = p.x.data();
+    double* __restrict y = p.y.data();
+    double* __restrict vx = p.vx.data();
+    double* __restrict vy = p.vy.data();
+    double* __restrict omega = p.omega.data();
+    const double* __restrict fx = p.fx.data();
+    const double* __restrict fy = p.fy.data();
+    const double* __restrict torque = p.torque.data();
+    const double* __restrict kv = k.velocity.data();
+    const double* __restrict ks = k.spin.data();
+    const double* __restrict rx = ref_x;
+    const double* __restrict ry = ref_y;
+    constexpr double kLargest = std::numeric_limits<double>::max();
+    // Branch-free, so that it vectorises; a wrap moves a particle and its reference alike, so the
+    // displacement is measured before it. The few particles that left the cell are wrapped after.
+    int non_finite = 0;
+    int outside = 0;
     double max_sq = 0.0;
-#pragma omp parallel for schedule(static) reduction(&& : finite) reduction(max : max_sq)
+#pragma omp parallel for simd schedule(static) reduction(|                                         \
+                                                         : non_finite) reduction(|                 \
+                                                                                 : outside)        \
+    reduction(max                                                                                  \
+              : max_sq)
     for (std::size_t i = 0; i < n; ++i) {
-        p.vx[i] += k.velocity[i] * p.fx[i];
-        p.vy[i] += k.velocity[i] * p.fy[i];
-        p.x[i] += dt * p.vx[i];
-        p.y[i] += dt * p.vy[i];
-        p.omega[i] += k.spin[i] * p.torque[i];
-        finite = finite && std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i]);
-        if (!(p.x[i] >= xlo && p.x[i] < xhi && p.y[i] >= ylo && p.y[i] < yhi)) {
-            const LeesEdwardsBox::Shift s = box.wrap(p.x[i], p.y[i], p.vx[i]);
+        vx[i] += kv[i] * fx[i];
+        vy[i] += kv[i] * fy[i];
+        x[i] += dt * vx[i];
+        y[i] += dt * vy[i];
+        omega[i] += ks[i] * torque[i];
+        non_finite |=
+            static_cast<int>(!(std::fabs(x[i] + y[i] + vx[i] + vy[i] + omega[i]) <= kLargest));
+        outside |= static_cast<int>(x[i] < xlo) | static_cast<int>(x[i] >= xhi) |
+                   static_cast<int>(y[i] < ylo) | static_cast<int>(y[i] >= yhi);
+        const double dx = x[i] - rx[i];
+        const double dy = y[i] - ry[i];
+        max_sq = std::max(max_sq, dx * dx + dy * dy);
+    }
+    const bool finite = non_finite == 0;
+    if (outside != 0 && finite) {
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            if (x[i] >= xlo && x[i] < xhi && y[i] >= ylo && y[i] < yhi) continue;
+            const LeesEdwardsBox::Shift s = box.wrap(x[i], y[i], vx[i]);
             ref_x[i] += s.dx;
             ref_y[i] += s.dy;
         }
-        const double dx = p.x[i] - ref_x[i];
-        const double dy = p.y[i] - ref_y[i];
-        max_sq = std::max(max_sq, dx * dx + dy * dy);
     }
     return {finite, max_sq};
 }

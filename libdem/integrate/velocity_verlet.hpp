@@ -24,9 +24,9 @@ struct DriftOutcome {
     double max_displacement_sq = 0.0; ///< largest |x - reference|^2
 };
 
-/// First half-kick and drift, then the periodic wrap into `box` (moving each wrapped particle's
-/// reference `ref_x`, `ref_y` with it) and the largest squared displacement from the reference:
-/// one pass over the particles.
+/// First half-kick and drift, the largest squared displacement from the references `ref_x`,
+/// `ref_y`, and the periodic wrap into `box` (moving each wrapped particle's reference with it).
+/// Nothing is wrapped when a value is not finite (the caller reports the particle).
 DriftOutcome kickDriftWrap(Particles& p, const KickFactors& k, const LeesEdwardsBox& box,
                            double* ref_x, double* ref_y);
 /// Second half-kick, with the forces of the new positions.

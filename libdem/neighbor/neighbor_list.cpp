@@ -53,12 +53,14 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         const double rsq = s.dx * s.dx + s.dy * s.dy;
         if (rsq >= range_sq) return;
         const double pair_range = pairListRange(p.radius[i], p.radius[j]);
-        if (rsq < pair_range * pair_range) row.push_back({rsq, p.id[j], j});
+        const double radsum = p.radius[i] + p.radius[j];
+        if (rsq < pair_range * pair_range) row.push_back({rsq / (radsum * radsum), p.id[j], j});
     };
-    // Closest first; equal distances by id, so the order depends on the positions alone.
+    // Closest first relative to the contact distance (r / d_ij, so that touching pairs of any
+    // sizes come first); ties by id, so the order depends on the positions alone.
     auto finish = [](std::vector<Candidate>& row) {
         std::sort(row.begin(), row.end(), [](const Candidate& a, const Candidate& b) {
-            return a.rsq != b.rsq ? a.rsq < b.rsq : a.id < b.id;
+            return a.gap != b.gap ? a.gap < b.gap : a.id < b.id;
         });
         row.erase(std::unique(row.begin(), row.end(),
                               [](const Candidate& a, const Candidate& b) { return a.j == b.j; }),
@@ -134,6 +136,29 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         }
         finish(row);
     }
+
+    // Within windows of consecutive kernel positions (still spatially compact), order particles by
+    // their number of contacts, so that the lanes of a block run out of contacts at about the same
+    // slot. A function of the positions alone (stable sort of the cell order).
+    constexpr std::size_t kWindow = 8 * kLanes;
+    std::vector<std::uint32_t> by_load(n), contacts(n, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        by_load[k] = static_cast<std::uint32_t>(k);
+        for (const Candidate& c : rows[k])
+            contacts[k] += c.gap < 1.0;
+    }
+    for (std::size_t w = 0; w < n; w += kWindow)
+        std::stable_sort(
+            by_load.begin() + w, by_load.begin() + std::min(n, w + kWindow),
+            [&](std::uint32_t a, std::uint32_t b) { return contacts[a] < contacts[b]; });
+    std::vector<std::uint32_t> sorted_order(n);
+    std::vector<std::vector<Candidate>> sorted_rows(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        sorted_order[k] = order_[by_load[k]];
+        sorted_rows[k].swap(rows[by_load[k]]);
+    }
+    order_.swap(sorted_order);
+    rows.swap(sorted_rows);
 }
 
 void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {

@@ -5,8 +5,9 @@
 //    kLanes consecutive particles are spatial neighbours whatever the storage (id) order;
 //  - slot-major rows: entry (block b, slot s, lane l) is the s-th neighbour of the block's l-th
 //    particle, so one slot of a block is kLanes consecutive indices and kLanes springs;
-//  - each row is sorted closest first (at build time; ties by id), so the contacts fill the first
-//    slots and a slot where no lane interacts is skipped.
+//  - each row is sorted closest first relative to the contact distance (r / d_ij at build time;
+//    ties by id), so the contacts fill the first slots and a slot where no lane interacts is
+//    skipped.
 // Each particle sums its forces in its row order, which is a function of the positions at the last
 // build alone: the result is bitwise independent of the thread count and of the storage order, and
 // a run rebuilt from the same positions (a restart at a checkpoint, where the protocol rebuilds)
@@ -117,7 +118,7 @@ public:
 
 private:
     struct Candidate {
-        double rsq;
+        double gap; ///< (r / d_ij)^2
         std::int64_t id;
         std::uint32_t j;
     };
