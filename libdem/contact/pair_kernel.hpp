@@ -73,7 +73,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
         VecD fx{}, fy{}, tq{};
         [[maybe_unused]] VirialLanes acc;
 
-        const std::uint32_t slots = list.blockSlots(b);
+        const std::uint32_t slots = list.reachableSlots(b);
         for (std::uint32_t s = 0; s < slots; ++s) {
             const std::size_t e = list.blockStart(b) + std::size_t{s} * W;
             const simd::RecordLanes J = simd::loadTransposed(rec, nbr + e);

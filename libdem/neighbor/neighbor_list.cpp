@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -26,11 +27,20 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
     return needsRebuildAfter(max_sq, box);
 }
 
-bool NeighborList::needsRebuildAfter(double max_displacement_sq, const LeesEdwardsBox& box) const {
-    if (builds_ == 0) return true;
+double NeighborList::approachBound(double max_displacement_sq, const LeesEdwardsBox& box) const {
     // Pairs across the y boundary also slide by the change of the image offset.
     const double offset_change = std::abs(box.strain() * box.ly() - ref_unwrapped_offset_);
-    return 2.0 * std::sqrt(max_displacement_sq) + offset_change > skin_;
+    return 2.0 * std::sqrt(max_displacement_sq) + offset_change;
+}
+
+bool NeighborList::needsRebuildAfter(double max_displacement_sq, const LeesEdwardsBox& box) const {
+    return builds_ == 0 || approachBound(max_displacement_sq, box) > skin_;
+}
+
+bool NeighborList::advance(double max_displacement_sq, const LeesEdwardsBox& box) {
+    if (needsRebuildAfter(max_displacement_sq, box)) return true;
+    approach_ = std::max(approach_, approachBound(max_displacement_sq, box));
+    return false;
 }
 
 void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
@@ -53,10 +63,10 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         const double rsq = s.dx * s.dx + s.dy * s.dy;
         if (rsq >= range_sq) return;
         const double pair_range = pairListRange(p.radius[i], p.radius[j]);
-        const double radsum = p.radius[i] + p.radius[j];
-        if (rsq < pair_range * pair_range) row.push_back({rsq / (radsum * radsum), p.id[j], j});
+        if (rsq < pair_range * pair_range)
+            row.push_back({std::sqrt(rsq) - (pair_range - skin_), p.id[j], j});
     };
-    // Closest first relative to the contact distance (r / d_ij, so that touching pairs of any
+    // Closest first relative to the pair's interaction range (r - l_ij: interacting pairs of any
     // sizes come first); ties by id, so the order depends on the positions alone.
     auto finish = [](std::vector<Candidate>& row) {
         std::sort(row.begin(), row.end(), [](const Candidate& a, const Candidate& b) {
@@ -145,7 +155,7 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
     for (std::size_t k = 0; k < n; ++k) {
         by_load[k] = static_cast<std::uint32_t>(k);
         for (const Candidate& c : rows[k])
-            contacts[k] += c.gap < 1.0;
+            contacts[k] += c.gap < 0.0;
     }
     for (std::size_t w = 0; w < n; w += kWindow)
         std::stable_sort(
@@ -207,6 +217,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
         total += static_cast<std::uint32_t>(longest * kLanes);
     }
     slot_neighbor_.resize(total);
+    slot_gap_.assign(total / kLanes, std::numeric_limits<double>::infinity());
     if (keep_history_) {
         history_.sx.assign(total, 0.0);
         history_.sy.assign(total, 0.0);
@@ -221,6 +232,11 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
                 slot_neighbor_[e] =
                     s < len ? position_[rows_[k][s].j] : static_cast<std::uint32_t>(k);
             }
+            // Lanes of one block are written by one thread: the minimum needs no lock.
+            for (std::size_t s = 0; s < len; ++s) {
+                double& gap = slot_gap_[block_start_[b] / kLanes + s];
+                gap = std::min(gap, rows_[k][s].gap);
+            }
             if (old_first.empty() || k >= n) continue;
             const std::uint32_t i = order_[k];
             for (std::size_t s = 0; s < len; ++s) {
@@ -230,10 +246,15 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
                     const std::size_t e = block_start_[b] + s * kLanes + lane;
                     history_.sx[e] = old_springs[o].sx;
                     history_.sy[e] = old_springs[o].sy;
+                    // The pair touched at the last step and may have parted since: its slot
+                    // stays reachable, so the kernel clears the spring when it has.
+                    slot_gap_[block_start_[b] / kLanes + s] =
+                        -std::numeric_limits<double>::infinity();
                 }
             }
         }
     }
+    approach_ = 0.0;
     build_x_ = p.x;
     build_y_ = p.y;
     build_step_ = box.step();
@@ -267,6 +288,9 @@ void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
     build(at_build, box_at_build);
     ref_x_ = record.ref_x;
     ref_y_ = record.ref_y;
+    // How far pairs have closed in since the build is not recorded: assume the most the skin
+    // allows (the kernel then visits every slot that may interact; the bits do not change).
+    approach_ = skin_;
 }
 
 } // namespace dem

@@ -5,9 +5,9 @@
 //    kLanes consecutive particles are spatial neighbours whatever the storage (id) order;
 //  - slot-major rows: entry (block b, slot s, lane l) is the s-th neighbour of the block's l-th
 //    particle, so one slot of a block is kLanes consecutive indices and kLanes springs;
-//  - each row is sorted closest first relative to the contact distance (r / d_ij at build time;
-//    ties by id), so the contacts fill the first slots and a slot where no lane interacts is
-//    skipped.
+//  - each row is sorted closest first relative to the pair's interaction range (r - l_ij at
+//    build time; ties by id), so the interacting pairs fill the first slots, a slot where no lane
+//    interacts is skipped, and slots too far at the build to have closed in are not read at all.
 // Each particle sums its forces in its row order, which is a function of the positions at the last
 // build alone: the result is bitwise independent of the thread count and of the storage order, and
 // a run rebuilt from the same positions (a restart at a checkpoint, where the protocol rebuilds)
@@ -44,6 +44,25 @@ public:
     /// The same criterion, given the largest squared displacement from the references (which
     /// the integrator's drift pass measures on its way).
     bool needsRebuildAfter(double max_displacement_sq, const LeesEdwardsBox& box) const;
+    /// needsRebuildAfter, and when the list stays, remember how far pairs may have closed in since
+    /// the build (for reachableSlots).
+    bool advance(double max_displacement_sq, const LeesEdwardsBox& box);
+    /// false: reachableSlots is every slot (a reference that must give the same bits).
+    void setSkipUnreachableSlots(bool skip) { skip_unreachable_ = skip; }
+    /// Leading slots of block b that may hold an interacting pair now: a pair whose separation
+    /// at the build exceeded its interaction range by more than the largest approach since
+    /// cannot interact (the minimum-image distance changes by at most the sum of the two
+    /// displacements and the offset change). The block's later slots are skipped unread: they
+    /// hold no interaction and no spring, so skipping them changes no bit.
+    std::uint32_t reachableSlots(std::size_t b) const {
+        if (!skip_unreachable_) return block_slots_[b];
+        const double reach = approach_ + 1e-9 * (1.0 + skin_); // far above rounding
+        const double* gap = slot_gap_.data() + block_start_[b] / kLanes;
+        std::uint32_t s = block_slots_[b];
+        while (s > 0 && gap[s - 1] >= reach)
+            --s;
+        return s;
+    }
     /// Displacement references by storage index, for that pass to read and move with wraps.
     double* referenceX() { return ref_x_.data(); }
     double* referenceY() { return ref_y_.data(); }
@@ -118,10 +137,11 @@ public:
 
 private:
     struct Candidate {
-        double gap; ///< (r / d_ij)^2
+        double gap; ///< r - l_ij: separation beyond the pair's interaction range
         std::int64_t id;
         std::uint32_t j;
     };
+    double approachBound(double max_displacement_sq, const LeesEdwardsBox& box) const;
     void collectRows(const Particles& p, const LeesEdwardsBox& box,
                      std::vector<std::vector<Candidate>>& rows);
 
@@ -134,6 +154,9 @@ private:
     std::vector<std::uint32_t> block_slots_, block_start_;
     std::vector<std::uint32_t> slot_neighbor_;
     std::vector<double> length_;
+    std::vector<double> slot_gap_; ///< per block and slot: smallest gap of its lanes at the build
+    double approach_ = 0.0;        ///< largest approach bound since the build
+    bool skip_unreachable_ = true;
     std::size_t entry_count_ = 0;
     std::vector<std::vector<Candidate>> rows_; ///< build scratch, kept for its capacity
     TangentialHistory history_;

@@ -42,6 +42,7 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
       settings_(settings),
       list_(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
             force_field_.needsHistory(), force_field_.parameters().rangeFactor()) {
+    list_.setSkipUnreachableSlots(settings.skip_unreachable_slots);
     profile_.bins =
         settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
     wrapIntoBox();
@@ -92,7 +93,7 @@ void Simulation::step(bool sample) {
     const DriftOutcome drift =
         kickDriftWrap(particles_, kick_factors_, box_, list_.referenceX(), list_.referenceY());
     if (!drift.finite) checkFinite();
-    if (list_.needsRebuildAfter(drift.max_displacement_sq, box_)) list_.build(particles_, box_);
+    if (list_.advance(drift.max_displacement_sq, box_)) list_.build(particles_, box_);
     evaluate(sample, true);
     kick(particles_, kick_factors_);
     if (sample) {

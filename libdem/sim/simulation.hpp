@@ -23,6 +23,9 @@ struct SimulationSettings {
     double drag = 0.0; ///< extra viscous force -drag * v (preparation only, as LAMMPS fix viscous)
     /// Guard: a sampled overlap (d_ij - r) / d_ij above this stops the run (0: no limit).
     double max_overlap_fraction = 0.6;
+    /// Skip neighbour slots that cannot have closed in since the list was built (no bit changes;
+    /// false visits every slot, as a reference for that claim).
+    bool skip_unreachable_slots = true;
 };
 
 /// The state became unphysical (non-finite values, or an overlap past the guard); the message

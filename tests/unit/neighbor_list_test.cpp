@@ -121,7 +121,7 @@ std::vector<std::uint32_t> rowOf(const dem::NeighborList& list, std::size_t i) {
 }
 
 /// Asserts the list is exactly the brute-force set without duplicates, symmetric, and each row
-/// sorted closest first (relative to d_ij) with ties by id.
+/// sorted closest first (relative to the pair's interaction range) with ties by id.
 void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& box,
                      const dem::Particles& p, double range_factor = 0.0) {
     ASSERT_EQ(list.particleCount(), p.size());
@@ -134,9 +134,11 @@ void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& b
         ASSERT_TRUE(std::adjacent_find(row.begin(), row.end(), std::greater_equal<>()) == row.end())
             << "row " << i << " holds a neighbour twice";
         const std::vector<std::uint32_t> listed = rowInListOrder(list, i);
-        // Closest first relative to the contact distance: r / d_ij non-decreasing.
+        // Closest first relative to the pair's interaction range: r - l_ij non-decreasing.
         auto relative = [&](std::uint32_t j) {
-            return minimumImageDistance(box, p, i, j) / (p.radius[i] + p.radius[j]);
+            const double range = range_factor > 0.0 ? range_factor * (p.radius[i] + p.radius[j])
+                                                    : list.listRange() - kSkin;
+            return minimumImageDistance(box, p, i, j) - range;
         };
         for (std::size_t s = 1; s < listed.size(); ++s) {
             const double before = relative(listed[s - 1]);

@@ -1,0 +1,127 @@
+// The pair kernel skips slots: those where no lane interacts (read, then cleared) and those too far
+// at the build to have closed in since (not read at all). Neither may change a bit: a run that
+// visits every slot (SimulationSettings::skip_unreachable_slots = false) must follow the plain run
+// exactly, springs included; so must a run whose list is restored from its record every step.
+#include "dem_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+/// A dense, jittered bidisperse lattice (phi about 0.8) with random velocities and spins.
+dem::Particles denseState(int side, double& box_length) {
+    const double spacing = 1.08;
+    box_length = side * spacing;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.04, 0.04), speed(-0.05, 0.05);
+    std::vector<demtest::Disk> disks;
+    for (int iy = 0; iy < side; ++iy)
+        for (int ix = 0; ix < side; ++ix) {
+            const double d = (ix + iy) % 2 == 0 ? 1.0 : 1.25;
+            disks.push_back({d, (ix + 0.5) * spacing + jitter(rng),
+                             (iy + 0.5) * spacing + jitter(rng), speed(rng), speed(rng),
+                             4.0 * speed(rng)});
+        }
+    return demtest::makeParticles(disks);
+}
+
+void expectSameState(const dem::Simulation& a, const dem::Simulation& b, int step) {
+    const dem::Particles &p = a.particles(), &q = b.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        ASSERT_EQ(p.x[i], q.x[i]) << "step " << step << " particle " << i;
+        ASSERT_EQ(p.vx[i], q.vx[i]) << "step " << step << " particle " << i;
+        ASSERT_EQ(p.omega[i], q.omega[i]) << "step " << step << " particle " << i;
+        ASSERT_EQ(p.fx[i], q.fx[i]) << "step " << step << " particle " << i;
+        ASSERT_EQ(p.torque[i], q.torque[i]) << "step " << step << " particle " << i;
+    }
+    const std::vector<dem::ContactRecord> ha = a.exportHistory(), hb = b.exportHistory();
+    ASSERT_EQ(ha.size(), hb.size()) << "step " << step << ": springs differ in number";
+    for (std::size_t k = 0; k < ha.size(); ++k) {
+        ASSERT_EQ(ha[k].id_i, hb[k].id_i) << "step " << step;
+        ASSERT_EQ(ha[k].id_j, hb[k].id_j) << "step " << step;
+        ASSERT_EQ(ha[k].sx, hb[k].sx) << "step " << step;
+        ASSERT_EQ(ha[k].sy, hb[k].sy) << "step " << step;
+    }
+}
+
+// Guards: slot skipping (by interaction and by the approach bound) changes no bit, through list
+// rebuilds and contacts that form and break.
+TEST(UnitPairKernel, SkippedSlotsChangeNoBit) {
+    for (const double attraction : {0.0, 0.02}) {
+        SCOPED_TRACE(testing::Message() << "attraction " << attraction);
+        double L = 0.0;
+        const dem::Particles start = denseState(14, L);
+        const dem::ContactParameters law =
+            demtest::contactParameters(1.0, 0.5, 0.5, 0.5, attraction);
+        const dem::LeesEdwardsBox box(L, L, 0.05, 2.5e-2);
+        dem::Simulation plain(start, box, law, demtest::settingsWithSkin(0.2));
+        plain.setup(false);
+        dem::SimulationSettings all_slots = demtest::settingsWithSkin(0.2);
+        all_slots.skip_unreachable_slots = false;
+        dem::Simulation reference(start, box, law, all_slots);
+        reference.setup(false);
+        const std::int64_t builds_before = plain.neighborList().buildCount();
+        int contacts_broken = 0;
+        std::size_t previous_contacts = plain.exportHistory().size();
+        for (int step = 1; step <= 400; ++step) {
+            dem::Simulation every_slot(plain.particles(), plain.box(), law,
+                                       demtest::settingsWithSkin(0.2));
+            every_slot.restoreNeighborList(plain.neighborList().buildRecord());
+            every_slot.importHistory(plain.exportHistory());
+            plain.step(false);
+            every_slot.step(false);
+            expectSameState(plain, every_slot, step);
+            if (HasFatalFailure()) return;
+            const std::size_t contacts = plain.exportHistory().size();
+            reference.step(false);
+            expectSameState(plain, reference, step);
+            if (HasFatalFailure()) return;
+            contacts_broken += contacts < previous_contacts;
+            previous_contacts = contacts;
+        }
+        EXPECT_GT(plain.neighborList().buildCount() - builds_before, 3) << "too few rebuilds";
+        EXPECT_GT(contacts_broken, 10) << "too few contacts broke to exercise the spring reset";
+    }
+}
+
+// Guards the spring reset of a pair that parts just as the list is rebuilt: a fast third disk
+// forces a rebuild every step, so the collision of two disks ends on a build step, where the
+// parted pair's slot must still be visited (and its spring cleared).
+TEST(UnitPairKernel, PairPartingOnARebuildStepForgetsItsSpring) {
+    const std::vector<demtest::Disk> disks = {
+        {1.0, 4.0, 6.0, 0.5, 0.1}, {1.0, 6.0, 6.0, -0.5, -0.1}, {1.0, 2.0, 2.0, 5.0, 0.0}};
+    const dem::ContactParameters law = demtest::contactParameters(1.0, 0.5, 0.5, 0.1, 0.0);
+    const dem::LeesEdwardsBox box(12.0, 12.0, 0.0, 2.5e-2);
+    dem::Simulation plain(demtest::makeParticles(disks), box, law, demtest::settingsWithSkin(0.2));
+    plain.setup(false);
+    dem::SimulationSettings all_slots = demtest::settingsWithSkin(0.2);
+    all_slots.skip_unreachable_slots = false;
+    dem::Simulation reference(demtest::makeParticles(disks), box, law, all_slots);
+    reference.setup(false);
+    bool touched = false, parted = false;
+    for (int step = 1; step <= 300; ++step) {
+        dem::Simulation every_slot(plain.particles(), plain.box(), law,
+                                   demtest::settingsWithSkin(0.2));
+        every_slot.restoreNeighborList(plain.neighborList().buildRecord());
+        every_slot.importHistory(plain.exportHistory());
+        plain.step(false);
+        every_slot.step(false);
+        expectSameState(plain, every_slot, step);
+        if (HasFatalFailure()) return;
+        reference.step(false);
+        expectSameState(plain, reference, step);
+        if (HasFatalFailure()) return;
+        const bool touching = std::hypot(plain.particles().x[0] - plain.particles().x[1],
+                                         plain.particles().y[0] - plain.particles().y[1]) < 1.0;
+        touched = touched || touching;
+        parted = parted || (touched && !touching);
+    }
+    EXPECT_TRUE(touched && parted) << "the collision did not happen";
+    EXPECT_GT(plain.neighborList().buildCount(), 250) << "the list was not rebuilt every step";
+    EXPECT_TRUE(plain.exportHistory().empty()) << "a parted pair kept its spring";
+}
+
+} // namespace
