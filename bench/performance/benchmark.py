@@ -222,7 +222,11 @@ def main():
         if k > 1 and not os.path.exists(path):
             tile(src, path, k)
         s = max(50, int(2e8 / size / 10)) if not args.quick else 100
-        loop, wall = demsim(sim, path, 1e-4, s, 1, 0.0, work)
+        # Marginal cost: (time of 2s steps - time of s steps) / s, which leaves out what a run pays
+        # once whatever its length (the last frame and checkpoint, first-touch of memory).
+        loop_s = statistics.median(demsim(sim, path, 1e-4, s, 1, 0.0, work)[0] for _ in range(reps))
+        loop_2s = statistics.median(demsim(sim, path, 1e-4, 2 * s, 1, 0.0, work)[0] for _ in range(reps))
+        loop = max(loop_2s - loop_s, 1e-9)
         out_file = os.path.join(work, "bench-run.h5")
         os.remove(out_file)
         rss = peak_rss_kib([sim, "--from-lammps", path, "--shear-rate", "1e-4", "--steps", "20", "--checkpoint-wall", "0",
@@ -254,7 +258,10 @@ compare within a row.
                     f"{r['ours_wall'] / r['lmp_wall']:.2f} |\n")
         f.write("\nLAMMPS has no attraction: rows with a = 1e-3 compare cohesive dem-sim with dry LAMMPS on the same file.\n\n")
         f.write("## Scaling (dem-sim alone, one thread, dry, phi = 0.80, rate 1e-4)\n\n"
-                "| N | steps | ns per particle-step | peak memory per particle [bytes] |\n|---|---|---|---|\n")
+                "Marginal cost per particle-step: runs of s and 2s steps, (t(2s) - t(s)) / (N s), so that what a run\n"
+                "pays once (its last frame and checkpoint, first touch of memory) is left out. Systems above 8192\n"
+                "tile relaxed configurations.\n\n"
+                "| N | steps s | ns per particle-step | peak memory per particle [bytes] |\n|---|---|---|---|\n")
         for s in scaling:
             f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['bytes']:.0f} |\n")
         f.write("\n## Only the effects a scene calls for (one thread, phi = 0.80, rate 1e-4, dem-sim alone)\n\n"

@@ -338,7 +338,7 @@ RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool ov
                        "{\"shear_rate\": " + formatValue(params.shear_rate) + "}");
     loop.checkpoint();
     writer.commit();
-    report.shear_wall_seconds = secondsSince(shear_start);
+    report.setup_wall_seconds = secondsSince(shear_start);
     runGuarded(loop, writer, sim, params.targetStepFrom(0, 0.0));
     report.wall_seconds = secondsSince(t0);
     readWindow(report, params.out, params);

@@ -39,7 +39,10 @@ struct RunReport {
     std::int64_t relaxation_steps = 0;
     double relaxed_kinetic_energy = 0.0;
     double wall_seconds = 0.0;       ///< whole invocation
-    double shear_wall_seconds = 0.0; ///< set-up forces and shear steps only
+    /// The shear steps with their samples, frames and checkpoints (as LAMMPS's "Loop time").
+    double shear_wall_seconds = 0.0;
+    /// Before them: set-up forces, the step-0 frame and checkpoint (LAMMPS's "Setup").
+    double setup_wall_seconds = 0.0;
     std::int64_t neighbor_builds = 0;
     std::int64_t checkpoints_written = 0;
     std::string kernel;
