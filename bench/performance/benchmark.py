@@ -96,8 +96,10 @@ def tile(src, dst, k):
 WHERE_THE_TIME_GOES = """
 Where the time goes: the pair kernel is about 60 % of a step. Particles are visited in cell order
 in blocks of 8 (one per AVX-512 lane) that walk their neighbour rows together; rows are stored
-slot-major and sorted closest first, so a slot where no lane touches is skipped, and every
-particle sums its own forces (no scatter, bitwise the same for any thread count or storage order).
+slot-major and sorted by separation beyond the interaction range, blocks are balanced by their
+number of contacts, a slot where no lane touches is skipped and slots that cannot have closed in
+since the build are not read; every particle sums its own forces (no scatter, bitwise the same
+for any thread count or storage order).
 The neighbour record loads are transposed in registers. The Coulomb cap is first tested on squares,
 so the square root and division run only for batches with a lane near the cap. The rest of a step
 is one fused drift/wrap/displacement pass, the record refresh and the second half-kick.

@@ -93,7 +93,7 @@ public:
     void restore(const Particles& p, const LeesEdwardsBox& box, const BuildRecord& record);
 
     // --- Row access by storage index (observables, files, tests) ---------------------------------
-    /// Entries of particle i's row: first + s * kLanes for s < count, closest first.
+    /// Entries of particle i's row: first + s * kLanes for s < count, in row order.
     struct Row {
         std::uint32_t first;
         std::uint32_t count;
