@@ -178,8 +178,15 @@ def main():
                   f"dem-sim {r['ours_loop']:.3g} ps/s, ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
 
     # Only the effects a scene calls for: each variant against the full dry kernel, interleaved.
+    # The reference for "dry pays nothing for attraction" is a build with no attraction code.
+    no_attraction = os.path.join(work, "build-no-attraction")
+    for cmd in (["cmake", "-S", ROOT, "-B", no_attraction, "-DCMAKE_BUILD_TYPE=Release", "-DDEM_BUILD_TESTS=OFF",
+                 "-DDEM_ATTRACTION_KERNELS=OFF"], ["cmake", "--build", no_attraction, "-j2", "--target", "dem-sim"]):
+        run(cmd)
+    sim_no_attraction = os.path.join(no_attraction, "tools", "dem-sim")
     variants = [
         ("dry: repulsion+damping+friction (reference)", 1e-4, 0.0, []),
+        ("dry, built without any attraction code (DEM_ATTRACTION_KERNELS=OFF)", 1e-4, 0.0, ["binary", sim_no_attraction]),
         ("cohesive: + attraction (a = 1e-3)", 1e-4, 1e-3, []),
         ("frictionless: mu = 0, kt = 0", 1e-4, 0.0, ["--mu", "0", "--kt", "0"]),
         ("undamped: gamma-n = 0", 1e-4, 0.0, ["--gamma-n", "0"]),
@@ -190,7 +197,9 @@ def main():
     effects = {v[0]: [] for v in variants}
     for _ in range(reps):
         for name, rate, a, extra in variants:
-            effects[name].append(demsim(sim, data[0.80], rate, steps, 1, a, work, extra)[0])
+            binary = extra[1] if extra[:1] == ["binary"] else sim
+            options = [] if extra[:1] == ["binary"] else extra
+            effects[name].append(demsim(binary, data[0.80], rate, steps, 1, a, work, options)[0])
     effect_rows = [(name, n * steps / statistics.median(t)) for name, t in effects.items()]
     for name, ps in effect_rows:
         print(f"{name}: {ps:.3g} ps/s ({ps / effect_rows[0][1]:.2f} x dry)", flush=True)
@@ -269,8 +278,9 @@ compare within a row.
         f.write("\n## Only the effects a scene calls for (one thread, phi = 0.80, rate 1e-4, dem-sim alone)\n\n"
                 "Each combination of effects (attraction, damping, friction, Lees-Edwards image terms, stress\n"
                 "sampling) is its own compiled kernel, chosen once at set-up. The dry scene runs the kernel without\n"
-                "attraction code (`NoCohesion` instantiation: the same machine code a build without attraction\n"
-                "would have). Median of the interleaved repetitions; ratio > 1 is faster than the dry reference.\n\n"
+                "attraction code (`NoCohesion` instantiation); the second row is a separate build that has no\n"
+                "attraction code at all. Median of the interleaved repetitions; ratio > 1 is faster than the dry\n"
+                "reference.\n\n"
                 "| scene | ps/s | over dry |\n|---|---|---|\n")
         for name, ps in effect_rows:
             f.write(f"| {name} | {ps:.3g} | {ps / effect_rows[0][1]:.2f} |\n")

@@ -100,9 +100,15 @@ ForceField::ForceField(const ContactParameters& c, double dt) : params_(c), dt_(
     if (!(dt > 0.0) || !std::isfinite(dt))
         throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
 
-    if (c.hasAttraction())
+    if (c.hasAttraction()) {
+#if DEM_ATTRACTION_KERNELS
         selectDamping<PiecewiseLinearCohesion>(c, kernels_);
-    else
+#else
+        throw std::invalid_argument(
+            "attraction = " + std::to_string(c.attraction) +
+            ": this dem2d was built without attraction kernels (DEM_ATTRACTION_KERNELS=OFF)");
+#endif
+    } else
         selectDamping<NoCohesion>(c, kernels_);
 }
 
