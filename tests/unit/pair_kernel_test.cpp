@@ -47,6 +47,38 @@ void expectSameState(const dem::Simulation& a, const dem::Simulation& b, int ste
     }
 }
 
+/// The run under test and its two references: one that visits every slot, and one restored from
+/// the run's list record before each step.
+struct ThreeRuns {
+    dem::ContactParameters law;
+    dem::Simulation plain, reference;
+
+    ThreeRuns(const dem::Particles& start, const dem::LeesEdwardsBox& box,
+              const dem::ContactParameters& contact)
+        : law(contact), plain(start, box, contact, demtest::settingsWithSkin(0.2)),
+          reference(start, box, contact, allSlots()) {
+        plain.setup(false);
+        reference.setup(false);
+    }
+    static dem::SimulationSettings allSlots() {
+        dem::SimulationSettings s = demtest::settingsWithSkin(0.2);
+        s.skip_unreachable_slots = false;
+        return s;
+    }
+    /// One step of all three, compared bit for bit (a fatal failure stops the caller's test).
+    void step(int k) {
+        dem::Simulation restored(plain.particles(), plain.box(), law,
+                                 demtest::settingsWithSkin(0.2));
+        restored.restoreNeighborList(plain.neighborList().buildRecord());
+        restored.importHistory(plain.exportHistory());
+        plain.step(false);
+        restored.step(false);
+        reference.step(false);
+        expectSameState(plain, restored, k);
+        expectSameState(plain, reference, k);
+    }
+};
+
 // Guards: slot skipping (by interaction and by the approach bound) changes no bit, through list
 // rebuilds and contacts that form and break.
 TEST(UnitPairKernel, SkippedSlotsChangeNoBit) {
@@ -57,28 +89,15 @@ TEST(UnitPairKernel, SkippedSlotsChangeNoBit) {
         const dem::ContactParameters law =
             demtest::contactParameters(1.0, 0.5, 0.5, 0.5, attraction);
         const dem::LeesEdwardsBox box(L, L, 0.05, 2.5e-2);
-        dem::Simulation plain(start, box, law, demtest::settingsWithSkin(0.2));
-        plain.setup(false);
-        dem::SimulationSettings all_slots = demtest::settingsWithSkin(0.2);
-        all_slots.skip_unreachable_slots = false;
-        dem::Simulation reference(start, box, law, all_slots);
-        reference.setup(false);
+        ThreeRuns runs(start, box, law);
+        const dem::Simulation& plain = runs.plain;
         const std::int64_t builds_before = plain.neighborList().buildCount();
         int contacts_broken = 0;
         std::size_t previous_contacts = plain.exportHistory().size();
         for (int step = 1; step <= 400; ++step) {
-            dem::Simulation every_slot(plain.particles(), plain.box(), law,
-                                       demtest::settingsWithSkin(0.2));
-            every_slot.restoreNeighborList(plain.neighborList().buildRecord());
-            every_slot.importHistory(plain.exportHistory());
-            plain.step(false);
-            every_slot.step(false);
-            expectSameState(plain, every_slot, step);
+            runs.step(step);
             if (HasFatalFailure()) return;
             const std::size_t contacts = plain.exportHistory().size();
-            reference.step(false);
-            expectSameState(plain, reference, step);
-            if (HasFatalFailure()) return;
             contacts_broken += contacts < previous_contacts;
             previous_contacts = contacts;
         }
@@ -95,24 +114,11 @@ TEST(UnitPairKernel, PairPartingOnARebuildStepForgetsItsSpring) {
         {1.0, 4.0, 6.0, 0.5, 0.1}, {1.0, 6.0, 6.0, -0.5, -0.1}, {1.0, 2.0, 2.0, 5.0, 0.0}};
     const dem::ContactParameters law = demtest::contactParameters(1.0, 0.5, 0.5, 0.1, 0.0);
     const dem::LeesEdwardsBox box(12.0, 12.0, 0.0, 2.5e-2);
-    dem::Simulation plain(demtest::makeParticles(disks), box, law, demtest::settingsWithSkin(0.2));
-    plain.setup(false);
-    dem::SimulationSettings all_slots = demtest::settingsWithSkin(0.2);
-    all_slots.skip_unreachable_slots = false;
-    dem::Simulation reference(demtest::makeParticles(disks), box, law, all_slots);
-    reference.setup(false);
+    ThreeRuns runs(demtest::makeParticles(disks), box, law);
+    const dem::Simulation& plain = runs.plain;
     bool touched = false, parted = false;
     for (int step = 1; step <= 300; ++step) {
-        dem::Simulation every_slot(plain.particles(), plain.box(), law,
-                                   demtest::settingsWithSkin(0.2));
-        every_slot.restoreNeighborList(plain.neighborList().buildRecord());
-        every_slot.importHistory(plain.exportHistory());
-        plain.step(false);
-        every_slot.step(false);
-        expectSameState(plain, every_slot, step);
-        if (HasFatalFailure()) return;
-        reference.step(false);
-        expectSameState(plain, reference, step);
+        runs.step(step);
         if (HasFatalFailure()) return;
         const bool touching = std::hypot(plain.particles().x[0] - plain.particles().x[1],
                                          plain.particles().y[0] - plain.particles().y[1]) < 1.0;
