@@ -125,12 +125,9 @@ void ForceField::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& 
     }
     if (params_.hasDamping() && reduced_mass_build_ != list.buildCount()) {
         // Per list entry, once per build: the kernel then divides only where it must.
-        const std::size_t entries = list.blockCount() == 0
-                                        ? 0
-                                        : list.blockStart(list.blockCount() - 1) +
-                                              list.blockSlots(list.blockCount() - 1) * simd::kLanes;
-        reduced_mass_.assign(entries, 0.0);
+        reduced_mass_.assign(list.tableSize(), 0.0);
         const std::uint32_t* nbr = list.slotNeighbors();
+#pragma omp parallel for schedule(static)
         for (std::size_t b = 0; b < list.blockCount(); ++b)
             for (std::uint32_t s = 0; s < list.blockSlots(b); ++s)
                 for (int l = 0; l < simd::kLanes; ++l) {

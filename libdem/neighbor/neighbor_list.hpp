@@ -117,6 +117,8 @@ public:
     std::size_t blockCount() const { return block_slots_.size(); }
     std::uint32_t blockSlots(std::size_t b) const { return block_slots_[b]; }
     std::uint32_t blockStart(std::size_t b) const { return block_start_[b]; }
+    /// Entries of the slot-major table, padding included (the size of per-entry arrays).
+    std::size_t tableSize() const { return slot_neighbor_.size(); }
     /// Kernel position of each entry's neighbour (padding entries hold the lane's own position).
     const std::uint32_t* slotNeighbors() const { return slot_neighbor_.data(); }
     /// Row length at each kernel position, as doubles for lane comparisons.
