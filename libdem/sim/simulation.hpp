@@ -69,7 +69,7 @@ public:
 
     /// Observables of the last sampled evaluation.
     const Observables& observables() const { return observables_; }
-    /// p_i^(c) of the last sampled evaluation, by storage index (= ascending id).
+    /// p_i^(c) of the last sampled evaluation, by storage index (ascending id order).
     std::vector<double> particlePressure() const {
         return dem::particlePressure(particles_, virials_);
     }

@@ -1,6 +1,6 @@
 #pragma once
 // Particle state as structure-of-arrays. Units: d0, m0, sqrt(m0/kn). Storage index order equals
-// ascending id order (the loader sorts), so per-particle force sums run in a canonical order.
+// ascending id order (the loader sorts); the pair kernel visits them in its own (cell) order.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

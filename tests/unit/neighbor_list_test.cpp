@@ -1,5 +1,5 @@
-// Verlet list on a sheared (Lees-Edwards) box: exact pair set against brute force, canonical row
-// order, symmetry, the rebuild criterion, and the tangential history carried over rebuilds.
+// Verlet list on a sheared (Lees-Edwards) box: exact pair set against brute force, row order (by
+// separation beyond the pair's range), symmetry, the rebuild criterion, and the tangential history carried over rebuilds.
 #include "dem_test_support.hpp"
 
 #include "libdem/box/lees_edwards_box.hpp"
