@@ -177,6 +177,30 @@ def main():
             print(f"phi {phi} rate {rate:g} a {a:g} threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, "
                   f"dem-sim {r['ours_loop']:.3g} ps/s, ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
 
+    # A configuration LAMMPS prepared itself (../shared/peers/lammps-shear2d.in, 20000 relaxation
+    # steps): particles in LAMMPS's random creation order, as a user's data file may be.
+    peer_prep = os.path.join(os.path.dirname(PEER), "lammps-shear2d.in")
+    lammps_data = os.path.join(work, f"lammps-prepared-{n}.data")
+    if not os.path.exists(lammps_data):
+        with open(peer_prep) as f:
+            text = f.read().replace("run ${steps}", "run ${steps}\nwrite_data " + lammps_data)
+        prep_in = os.path.join(work, "in.lammps-prepare")
+        with open(prep_in, "w") as f:
+            f.write(text)
+        run(["lmp", "-in", prep_in, "-var", "N", str(n), "-var", "phi", "0.80", "-var", "rate", "1e-4", "-var",
+             "relax", "20000", "-var", "steps", "0", "-var", "seed", "7", "-log", "none"])
+    lammps_rows = []
+    for threads in (1, 2):
+        lmp_loop, ours_loop = [], []
+        for _ in range(reps):
+            lmp_loop.append(lammps(lammps_data, 1e-4, steps, threads)[0])
+            ours_loop.append(demsim(sim, lammps_data, 1e-4, steps, threads, 0.0, work)[0])
+        ps = lambda t: n * steps / statistics.median(t)
+        lammps_rows.append(dict(threads=threads, lmp_loop=ps(lmp_loop), ours_loop=ps(ours_loop)))
+        r = lammps_rows[-1]
+        print(f"LAMMPS-prepared, threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, dem-sim {r['ours_loop']:.3g} ps/s, "
+              f"ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
+
     # Only the effects a scene calls for: each variant against the full dry kernel, interleaved.
     # The reference for "dry pays nothing for attraction" is a build with no attraction code.
     no_attraction = os.path.join(work, "build-no-attraction")
@@ -268,6 +292,16 @@ compare within a row.
                     f"{r['ours_loop'] / r['lmp_loop']:.2f} | {r['lmp_wall']:.3g} | {r['ours_wall']:.3g} | "
                     f"{r['ours_wall'] / r['lmp_wall']:.2f} |\n")
         f.write("\nLAMMPS has no attraction: rows with a = 1e-3 compare cohesive dem-sim with dry LAMMPS on the same file.\n\n")
+        f.write("## From a configuration LAMMPS prepared (dry, phi = 0.80, rate 1e-4)\n\n"
+                "`../shared/peers/lammps-shear2d.in` with 20000 relaxation steps, then `write_data`: the particles are\n"
+                "in LAMMPS's random creation order (the configurations above are numbered in spatial order by\n"
+                "dem-sim's preparation).\n\n"
+                "| threads | LAMMPS loop ps/s | dem-sim loop ps/s | ratio |\n|---|---|---|---|\n")
+        for r in lammps_rows:
+            f.write(f"| {r['threads']} | {r['lmp_loop']:.3g} | {r['ours_loop']:.3g} | {r['ours_loop'] / r['lmp_loop']:.2f} |\n")
+        if len(lammps_rows) == 2:
+            f.write(f"\nTwo threads over one on this file: {lammps_rows[1]['ours_loop'] / lammps_rows[0]['ours_loop']:.2f} "
+                    f"(LAMMPS's two ranks: {lammps_rows[1]['lmp_loop'] / lammps_rows[0]['lmp_loop']:.2f}).\n\n")
         f.write("## Scaling (dem-sim alone, one thread, dry, phi = 0.80, rate 1e-4)\n\n"
                 "Marginal cost per particle-step: runs of s and 2s steps, (t(2s) - t(s)) / (N s), so that what a run\n"
                 "pays once (its last frame and checkpoint, first touch of memory) is left out. Systems above 8192\n"
