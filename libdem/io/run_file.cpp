@@ -478,7 +478,7 @@ std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunPar
     cs.at("frames").append(&frames);
     cs.at("samples").append(&samples);
     cs.at("parameters").appendString(parametersToText(params));
-    if (cs.count("list_build_step")) appendNeighborList(sim.neighborList().buildRecord());
+    if (cs.count("list_build_step")) appendNeighborList(sim.neighborListRecord());
 
     appendEvent(step, time, "checkpoint",
                 "{\"checkpoint\": " + std::to_string(index) +

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace dem {
 
@@ -322,13 +323,17 @@ void importHistory(NeighborList& list, const Particles& p,
     if (records.empty()) return;
     if (!list.keepsHistory())
         throw std::runtime_error("contact history given for a scene without friction");
-    // Storage order is ascending id order, so an id maps to its index by binary search.
+    // Ids to storage indices (storage need not be in id order).
+    std::vector<std::pair<std::int64_t, std::size_t>> by_id(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        by_id[i] = {p.id[i], i};
+    std::sort(by_id.begin(), by_id.end());
     auto indexOf = [&](std::int64_t id) -> std::size_t {
-        auto it = std::lower_bound(p.id.begin(), p.id.end(), id);
-        if (it == p.id.end() || *it != id)
+        auto it = std::lower_bound(by_id.begin(), by_id.end(), std::pair{id, std::size_t{0}});
+        if (it == by_id.end() || it->first != id)
             throw std::runtime_error("contact history names unknown particle id " +
                                      std::to_string(id));
-        return static_cast<std::size_t>(it - p.id.begin());
+        return it->second;
     };
     auto entryOf = [&](std::size_t i, std::size_t j) -> std::uint32_t {
         const NeighborList::Row r = list.row(i);

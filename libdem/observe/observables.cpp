@@ -19,7 +19,9 @@ int defaultProfileBins(double ly) {
 }
 
 Observables measure(const Particles& p, const LeesEdwardsBox& box, const NeighborList& list,
-                    const ParticleVirials& virials, const FlowProfile& profile) {
+                    const ParticleVirials& virials, const FlowProfile& profile,
+                    const std::uint32_t* visit) {
+    auto at = [visit](std::size_t m) -> std::size_t { return visit ? visit[m] : m; };
     const std::size_t n = p.size();
     const double inv_area = 1.0 / box.area();
     Observables o;
@@ -27,8 +29,8 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
 
     // Virial parts: the full list counts each pair twice.
     std::size_t contacts = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const VirialAccumulator& a = virials[i];
+    for (std::size_t m = 0; m < n; ++m) {
+        const VirialAccumulator& a = virials[at(m)];
         for (int k = 0; k < kVirialPartCount; ++k) {
             o.part[k].xx += a.xx[k];
             o.part[k].yy += a.yy[k];
@@ -51,13 +53,15 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
         return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / box.ly() * bins)), 0,
                           bins - 1);
     };
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t m = 0; m < n; ++m) {
+        const std::size_t i = at(m);
         const int b = binOf(p.y[i]);
         bin_mass[b] += p.mass[i];
         bin_momentum[b] += p.mass[i] * p.vx[i];
     }
     double spin_sum = 0.0, torque_sq = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t visited = 0; visited < n; ++visited) {
+        const std::size_t i = at(visited);
         const int b = binOf(p.y[i]);
         const double dvx = p.vx[i] - bin_momentum[b] / bin_mass[b];
         const double dvy = p.vy[i];
@@ -93,7 +97,8 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
     // C_tau and the largest overlap: one more pass over the contacts, only on sample steps.
     long long sign_sum = 0;
     double max_overlap = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t m = 0; m < n; ++m) {
+        const std::size_t i = at(m);
         const NeighborList::Row row = list.row(i);
         for (std::uint32_t s_ = 0; s_ < row.count; ++s_) {
             const std::uint32_t j = list.neighbor(row.entry(s_));

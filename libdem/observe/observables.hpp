@@ -49,8 +49,11 @@ int defaultProfileBins(double ly);
 
 /// Everything above from the state after the final half-kick of a sample step and the virials the
 /// pair loop stored at that step.
+/// `visit`: the order in which per-particle terms are summed (storage indices; null: storage
+/// order), so that the sums' bits do not depend on how the particles are stored.
 Observables measure(const Particles& p, const LeesEdwardsBox& box, const NeighborList& list,
-                    const ParticleVirials& virials, const FlowProfile& profile);
+                    const ParticleVirials& virials, const FlowProfile& profile,
+                    const std::uint32_t* visit = nullptr);
 
 /// p_i^(c) = (1/(pi d_i^2)) sum_j r_ij . F^(c)_ij (paper, "Real-space organization"), positive in
 /// compression; the repulsive and attractive parts of W_i.

@@ -36,6 +36,49 @@ double maxRadius(const Particles& p) {
     return p.radius.empty() ? 0.0 : *std::max_element(p.radius.begin(), p.radius.end());
 }
 
+namespace {
+
+/// dst.field[m] = src.field[index[m]] for every per-particle field.
+void gather(const Particles& src, const std::vector<std::uint32_t>& index, Particles& dst) {
+    dst.resize(index.size());
+    for (std::size_t m = 0; m < index.size(); ++m) {
+        const std::size_t i = index[m];
+        dst.id[m] = src.id[i];
+        dst.type[m] = src.type[i];
+        dst.radius[m] = src.radius[i];
+        dst.mass[m] = src.mass[i];
+        dst.x[m] = src.x[i];
+        dst.y[m] = src.y[i];
+        dst.vx[m] = src.vx[i];
+        dst.vy[m] = src.vy[i];
+        dst.omega[m] = src.omega[i];
+        dst.fx[m] = src.fx[i];
+        dst.fy[m] = src.fy[i];
+        dst.torque[m] = src.torque[i];
+    }
+}
+
+/// dst.field[index[m]] = src.field[m] (the inverse of gather).
+void scatter(const Particles& src, const std::vector<std::uint32_t>& index, Particles& dst) {
+    for (std::size_t m = 0; m < index.size(); ++m) {
+        const std::size_t i = index[m];
+        dst.id[i] = src.id[m];
+        dst.type[i] = src.type[m];
+        dst.radius[i] = src.radius[m];
+        dst.mass[i] = src.mass[m];
+        dst.x[i] = src.x[m];
+        dst.y[i] = src.y[m];
+        dst.vx[i] = src.vx[m];
+        dst.vy[i] = src.vy[m];
+        dst.omega[i] = src.omega[m];
+        dst.fx[i] = src.fx[m];
+        dst.fy[i] = src.fy[m];
+        dst.torque[i] = src.torque[m];
+    }
+}
+
+} // namespace
+
 Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactParameters& contact,
                        const SimulationSettings& settings)
     : particles_(validated(std::move(particles))), box_(box), force_field_(contact, box.dt()),
@@ -46,16 +89,87 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
     profile_.bins =
         settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
     wrapIntoBox();
+    // Store the particles in the cell order of a first list (a function of the positions), then
+    // build the list of that storage.
+    list_.build(particles_, box_);
+    const std::size_t n = particles_.size();
+    std::vector<std::uint32_t> spatial(list_.kernelOrder().begin(),
+                                       list_.kernelOrder().begin() + static_cast<long>(n));
+    Particles by_id = std::move(particles_);
+    gather(by_id, spatial, particles_);
+    by_id_.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+        by_id_[spatial[k]] = static_cast<std::uint32_t>(k);
+    list_ = NeighborList(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
+                         force_field_.needsHistory(), force_field_.parameters().rangeFactor());
+    list_.setSkipUnreachableSlots(settings.skip_unreachable_slots);
     list_.build(particles_, box_);
     kick_factors_ = kickFactors(particles_, box_.dt());
 }
 
+const Particles& Simulation::particles() const {
+    if (by_id_view_stale_ && !by_id_view_changed_) {
+        gather(particles_, by_id_, by_id_view_);
+        by_id_view_stale_ = false;
+    }
+    return by_id_view_;
+}
+
+Particles& Simulation::particles() {
+    static_cast<const Simulation&>(*this).particles();
+    by_id_view_changed_ = true;
+    return by_id_view_;
+}
+
+void Simulation::absorbChanges() {
+    if (!by_id_view_changed_) return;
+    scatter(by_id_view_, by_id_, particles_);
+    kick_factors_ = kickFactors(particles_, box_.dt());
+    by_id_view_changed_ = false;
+    by_id_view_stale_ = false;
+}
+
+std::vector<double> Simulation::particlePressure() const {
+    const std::vector<double> internal = dem::particlePressure(particles_, virials_);
+    std::vector<double> out(internal.size());
+    for (std::size_t m = 0; m < out.size(); ++m)
+        out[m] = internal[by_id_[m]];
+    return out;
+}
+
+void Simulation::restoreNeighborList(const NeighborList::BuildRecord& record) {
+    absorbChanges();
+    NeighborList::BuildRecord internal = record;
+    for (std::size_t m = 0; m < by_id_.size() && m < record.x.size(); ++m) {
+        const std::size_t k = by_id_[m];
+        internal.x[k] = record.x[m];
+        internal.y[k] = record.y[m];
+        internal.ref_x[k] = record.ref_x[m];
+        internal.ref_y[k] = record.ref_y[m];
+    }
+    list_.restore(particles_, box_, internal);
+}
+
+NeighborList::BuildRecord Simulation::neighborListRecord() const {
+    NeighborList::BuildRecord internal = list_.buildRecord();
+    NeighborList::BuildRecord out = internal;
+    for (std::size_t m = 0; m < by_id_.size(); ++m) {
+        const std::size_t k = by_id_[m];
+        out.x[m] = internal.x[k];
+        out.y[m] = internal.y[k];
+        out.ref_x[m] = internal.ref_x[k];
+        out.ref_y[m] = internal.ref_y[k];
+    }
+    return out;
+}
+
 void Simulation::importHistory(const std::vector<ContactRecord>& records) {
+    absorbChanges();
     dem::importHistory(list_, particles_, records);
 }
 
 std::vector<ContactRecord> Simulation::exportHistory() const {
-    return dem::exportHistory(list_, particles_);
+    return dem::exportHistory(list_, particles_); // ids only: any storage order
 }
 
 void Simulation::wrapIntoBox() {
@@ -83,12 +197,16 @@ void Simulation::evaluate(bool sample, bool update_history) {
 }
 
 void Simulation::setup(bool sample) {
+    absorbChanges();
     if (list_.needsRebuild(particles_, box_)) list_.build(particles_, box_);
     evaluate(sample, false);
-    if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_);
+    stateChanged();
+    if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
 }
 
 void Simulation::step(bool sample) {
+    absorbChanges();
+    stateChanged();
     box_.setStep(box_.step() + 1);
     const DriftOutcome drift =
         kickDriftWrap(particles_, kick_factors_, box_, list_.referenceX(), list_.referenceY());
@@ -97,7 +215,7 @@ void Simulation::step(bool sample) {
     evaluate(sample, true);
     kick(particles_, kick_factors_);
     if (sample) {
-        observables_ = measure(particles_, box_, list_, virials_, profile_);
+        observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
         checkOverlap();
     }
 }
@@ -109,7 +227,7 @@ void Simulation::checkFinite() const {
     for (std::size_t i = 0; i < p.size(); ++i)
         finite = finite && std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i]);
     if (finite) return;
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const std::uint32_t i : by_id_) { // the first by id
         if (std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i])) continue;
         std::ostringstream m;
         m.precision(6);
@@ -134,7 +252,7 @@ void Simulation::checkOverlap() const {
 }
 
 double Simulation::kineticEnergyPerParticle() const {
-    const Particles& p = particles_;
+    const Particles& p = particles(); // id order: the bits do not depend on the storage
     double ke = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
         ke += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);

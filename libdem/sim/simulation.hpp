@@ -39,6 +39,10 @@ class Simulation {
 public:
     /// Validates the state (finite, positive radii and masses, ascending unique ids) and builds the
     /// first neighbour list. Throws std::invalid_argument naming the culprit.
+    ///
+    /// Inside, the particles are stored in a spatial order (the first list's cell order), whatever
+    /// the order of their ids, so that each thread's particles are neighbours in space and in
+    /// memory. Everything the class hands out (particles(), records, pressures) is in id order.
     Simulation(Particles particles, LeesEdwardsBox box, const ContactParameters& contact,
                const SimulationSettings& settings);
 
@@ -51,16 +55,18 @@ public:
     void setup(bool sample);
     /// Rebuild the neighbour list a checkpoint recorded (before importHistory): the restarted run
     /// then sums its forces in the interrupted run's order.
-    void restoreNeighborList(const NeighborList::BuildRecord& record) {
-        list_.restore(particles_, box_, record);
-    }
+    void restoreNeighborList(const NeighborList::BuildRecord& record);
+    /// The neighbour list's build record, by particle in id order (as checkpoints store it).
+    NeighborList::BuildRecord neighborListRecord() const;
     /// One velocity Verlet step; `sample` computes the virials and observables at the new step.
     /// Throws NumericalFailure when a position or velocity becomes non-finite, or a sampled
     /// overlap exceeds the guard.
     void step(bool sample);
 
-    const Particles& particles() const { return particles_; }
-    Particles& particles() { return particles_; }
+    /// The particles in ascending id order. The mutable form lets a caller change the state
+    /// before the next setup() or step(), which take the changes over.
+    const Particles& particles() const;
+    Particles& particles();
     const LeesEdwardsBox& box() const { return box_; }
     LeesEdwardsBox& box() { return box_; }
     const NeighborList& neighborList() const { return list_; }
@@ -70,9 +76,7 @@ public:
     /// Observables of the last sampled evaluation.
     const Observables& observables() const { return observables_; }
     /// p_i^(c) of the last sampled evaluation, by storage index (ascending id order).
-    std::vector<double> particlePressure() const {
-        return dem::particlePressure(particles_, virials_);
-    }
+    std::vector<double> particlePressure() const;
     double kineticEnergyPerParticle() const;
     void setDrag(double drag) { settings_.drag = drag; }
 
@@ -81,8 +85,16 @@ private:
     void checkFinite() const;
     void checkOverlap() const;
     void evaluate(bool sample, bool update_history);
+    /// Before using particles_: take over what a caller changed through particles().
+    void absorbChanges();
+    /// After changing particles_: particles() must be refreshed.
+    void stateChanged() { by_id_view_stale_ = true; }
 
-    Particles particles_;
+    Particles particles_;              ///< in the internal (spatial) order
+    std::vector<std::uint32_t> by_id_; ///< by_id_[m]: internal index of the m-th particle by id
+    mutable Particles by_id_view_;     ///< particles() (id order)
+    mutable bool by_id_view_stale_ = true;
+    bool by_id_view_changed_ = false; ///< particles() was handed out for changing
     LeesEdwardsBox box_;
     ForceField force_field_;
     SimulationSettings settings_;

@@ -69,7 +69,7 @@ struct ThreeRuns {
     void step(int k) {
         dem::Simulation restored(plain.particles(), plain.box(), law,
                                  demtest::settingsWithSkin(0.2));
-        restored.restoreNeighborList(plain.neighborList().buildRecord());
+        restored.restoreNeighborList(plain.neighborListRecord());
         restored.importHistory(plain.exportHistory());
         plain.step(false);
         restored.step(false);
