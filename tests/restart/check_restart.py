@@ -145,7 +145,15 @@ def main():
     target = "killed.h5"
     p = subprocess.Popen([sim] + long + ["--checkpoint-interval", "300", "--out", target],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    kills = restarts = 0
+    # A restart logs its "restarted" event with its first commit; one killed before that leaves no
+    # trace (the file is as of its last commit), so only restarts that committed are counted.
+    kills = committed_restarts = 0
+    restart_running, checkpoints_at_launch = False, 0
+
+    def checkpoint_count():
+        with h5py.File(target, "r") as f:
+            return f["checkpoints/step"].shape[0]
+
     while kills < args.kills:
         time.sleep(rng.uniform(0.1, 0.5))
         if p.poll() is not None:
@@ -153,6 +161,9 @@ def main():
         p.send_signal(signal.SIGKILL)
         p.wait()
         kills += 1
+        if restart_running and checkpoint_count() > checkpoints_at_launch:
+            committed_restarts += 1
+        restart_running = False
         if not os.path.exists(target):
             # Killed before the first commit (during preparation): start again from scratch.
             p = subprocess.Popen([sim] + long + ["--checkpoint-interval", "300", "--out", target],
@@ -162,9 +173,12 @@ def main():
             steps = f["checkpoints/step"][:]
             ok = f["particles/all/position/value"].shape[0] == f["checkpoints/frames"][-1]
         check(ok, f"after SIGKILL {kills} the file ends at its last checkpoint (step {steps[-1]})")
+        checkpoints_at_launch = checkpoint_count()
         p = subprocess.Popen([sim, "--restart", target, "-q"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        restarts += 1
+        restart_running = True
     p.wait()
+    if restart_running and p.returncode == 0:
+        committed_restarts += 1
     check(kills >= 2, f"the run was killed {kills} times (at least 2 needed for the test to mean something)")
     check(p.returncode == 0, f"the run finishes after {kills} SIGKILLs")
     if p.returncode == 0:
@@ -175,9 +189,9 @@ def main():
                   f["observables/shear_stress/value"][:].tobytes() == g["observables/shear_stress/value"][:].tobytes(),
                   "and its observable time series is the same, sample for sample")
         kinds = [e["kind"] for e in events(target, log)]
-        # A kill before the first commit starts the run afresh: only --restart launches log a restart.
-        check(kinds.count("restarted") == restarts and kinds[-1] == "stopped",
-              f"the event log records every restart ({kinds.count('restarted')} of {restarts})")
+        check(kinds.count("restarted") == committed_restarts and kinds[-1] == "stopped",
+              f"the event log records every restart that committed ({kinds.count('restarted')} of "
+              f"{committed_restarts})")
     check(not os.path.exists(target + ".partial"), "no working copy is left behind")
 
     # SIGTERM and SIGINT: checkpoint, clean exit with 128 + signal; the restart continues exactly
