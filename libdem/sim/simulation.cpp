@@ -38,43 +38,33 @@ double maxRadius(const Particles& p) {
 
 namespace {
 
-/// dst.field[m] = src.field[index[m]] for every per-particle field.
-void gather(const Particles& src, const std::vector<std::uint32_t>& index, Particles& dst) {
-    dst.resize(index.size());
-    for (std::size_t m = 0; m < index.size(); ++m) {
-        const std::size_t i = index[m];
-        dst.id[m] = src.id[i];
-        dst.type[m] = src.type[i];
-        dst.radius[m] = src.radius[i];
-        dst.mass[m] = src.mass[i];
-        dst.x[m] = src.x[i];
-        dst.y[m] = src.y[i];
-        dst.vx[m] = src.vx[i];
-        dst.vy[m] = src.vy[i];
-        dst.omega[m] = src.omega[i];
-        dst.fx[m] = src.fx[i];
-        dst.fy[m] = src.fy[i];
-        dst.torque[m] = src.torque[i];
-    }
+/// Particle `from` of src becomes particle `to` of dst, every field.
+void copyParticle(const Particles& src, std::size_t from, Particles& dst, std::size_t to) {
+    dst.id[to] = src.id[from];
+    dst.type[to] = src.type[from];
+    dst.radius[to] = src.radius[from];
+    dst.mass[to] = src.mass[from];
+    dst.x[to] = src.x[from];
+    dst.y[to] = src.y[from];
+    dst.vx[to] = src.vx[from];
+    dst.vy[to] = src.vy[from];
+    dst.omega[to] = src.omega[from];
+    dst.fx[to] = src.fx[from];
+    dst.fy[to] = src.fy[from];
+    dst.torque[to] = src.torque[from];
 }
 
-/// dst.field[index[m]] = src.field[m] (the inverse of gather).
+/// dst[m] = src[index[m]].
+void gather(const Particles& src, const std::vector<std::uint32_t>& index, Particles& dst) {
+    dst.resize(index.size());
+    for (std::size_t m = 0; m < index.size(); ++m)
+        copyParticle(src, index[m], dst, m);
+}
+
+/// dst[index[m]] = src[m] (the inverse of gather).
 void scatter(const Particles& src, const std::vector<std::uint32_t>& index, Particles& dst) {
-    for (std::size_t m = 0; m < index.size(); ++m) {
-        const std::size_t i = index[m];
-        dst.id[i] = src.id[m];
-        dst.type[i] = src.type[m];
-        dst.radius[i] = src.radius[m];
-        dst.mass[i] = src.mass[m];
-        dst.x[i] = src.x[m];
-        dst.y[i] = src.y[m];
-        dst.vx[i] = src.vx[m];
-        dst.vy[i] = src.vy[m];
-        dst.omega[i] = src.omega[m];
-        dst.fx[i] = src.fx[m];
-        dst.fy[i] = src.fy[m];
-        dst.torque[i] = src.torque[m];
-    }
+    for (std::size_t m = 0; m < index.size(); ++m)
+        copyParticle(src, m, dst, index[m]);
 }
 
 } // namespace
