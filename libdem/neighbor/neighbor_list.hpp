@@ -70,12 +70,6 @@ public:
     /// Rebuild from the current positions; histories of pairs present in both lists are kept.
     void build(const Particles& p, const LeesEdwardsBox& box);
 
-    /// Move a particle's build reference along with a periodic wrap of the particle.
-    void shiftReference(std::size_t i, double dx, double dy) {
-        ref_x_[i] += dx;
-        ref_y_[i] += dy;
-    }
-
     /// What determines the list: the positions it was built from and the box at that step, plus
     /// the references the skin criterion measures displacements from (the build positions moved
     /// with every periodic wrap since). Stored in checkpoints, so a restart rebuilds the very

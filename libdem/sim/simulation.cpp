@@ -90,10 +90,7 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
     by_id_.resize(n);
     for (std::size_t k = 0; k < n; ++k)
         by_id_[spatial[k]] = static_cast<std::uint32_t>(k);
-    list_ = NeighborList(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
-                         force_field_.needsHistory(), force_field_.parameters().rangeFactor());
-    list_.setSkipUnreachableSlots(settings.skip_unreachable_slots);
-    list_.build(particles_, box_);
+    list_.build(particles_, box_); // no springs yet: nothing to carry across the reordering
     kick_factors_ = kickFactors(particles_, box_.dt());
 }
 
@@ -164,14 +161,12 @@ std::vector<ContactRecord> Simulation::exportHistory() const {
 
 void Simulation::wrapIntoBox() {
     Particles& p = particles_;
-    const bool have_reference = list_.buildCount() > 0;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.x[i] >= box_.xlo() && p.x[i] < box_.xlo() + box_.lx() && p.y[i] >= box_.ylo() &&
             p.y[i] < box_.ylo() + box_.ly())
             continue;
-        const LeesEdwardsBox::Shift s = box_.wrap(p.x[i], p.y[i], p.vx[i]);
-        if (have_reference) list_.shiftReference(i, s.dx, s.dy);
+        box_.wrap(p.x[i], p.y[i], p.vx[i]);
     }
 }
 

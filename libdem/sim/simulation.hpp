@@ -81,6 +81,7 @@ public:
     void setDrag(double drag) { settings_.drag = drag; }
 
 private:
+    /// Bring the initial positions into the primary cell (before any list exists).
     void wrapIntoBox();
     void checkFinite() const;
     void checkOverlap() const;
