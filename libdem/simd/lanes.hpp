@@ -12,55 +12,96 @@
 
 namespace dem::simd {
 
-inline constexpr int kLanes = 8;
+/// One register of the host's natural width for doubles (a zmm with AVX-512).
+using Reg = double __attribute__((vector_size(8 * sizeof(double))));
+using RegMask = std::int64_t __attribute__((vector_size(8 * sizeof(std::int64_t))));
 
-using VecD = double __attribute__((vector_size(kLanes * sizeof(double))));
+/// Lanes per block: two registers' worth. The pair law is a long chain of dependent operations
+/// (about 190 cycles from the neighbour index to the accumulated force), so one register's worth
+/// of pairs leaves the core waiting; two independent halves evaluated side by side keep it busy.
+inline constexpr int kLanes = 16;
+
 /// Result of comparing two VecD: all bits set in a lane where the comparison holds.
-using Mask = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
+struct Mask {
+    RegMask lo{}, hi{};
+    friend Mask operator&(Mask a, Mask b) { return {a.lo & b.lo, a.hi & b.hi}; }
+    friend Mask operator|(Mask a, Mask b) { return {a.lo | b.lo, a.hi | b.hi}; }
+    friend Mask operator~(Mask a) { return {~a.lo, ~a.hi}; }
+    Mask& operator|=(Mask b) { return *this = *this | b; }
+    Mask& operator&=(Mask b) { return *this = *this & b; }
+};
+
+/// kLanes doubles as two registers; every operation applies to both halves, so the compiler emits
+/// two independent instructions for each.
+struct VecD {
+    Reg lo{}, hi{};
+    VecD() = default;
+    VecD(Reg l, Reg h) : lo(l), hi(h) {}
+    VecD(double s) : lo(Reg{} + s), hi(Reg{} + s) {} // NOLINT: scalars broadcast implicitly
+    double operator[](int l) const { return l < 8 ? lo[l] : hi[l - 8]; }
+
+    friend VecD operator+(VecD a, VecD b) { return {a.lo + b.lo, a.hi + b.hi}; }
+    friend VecD operator-(VecD a, VecD b) { return {a.lo - b.lo, a.hi - b.hi}; }
+    friend VecD operator*(VecD a, VecD b) { return {a.lo * b.lo, a.hi * b.hi}; }
+    friend VecD operator/(VecD a, VecD b) { return {a.lo / b.lo, a.hi / b.hi}; }
+    friend VecD operator-(VecD a) { return {-a.lo, -a.hi}; }
+    VecD& operator+=(VecD b) { return *this = *this + b; }
+    VecD& operator-=(VecD b) { return *this = *this - b; }
+    friend Mask operator<(VecD a, VecD b) { return {a.lo < b.lo, a.hi < b.hi}; }
+    friend Mask operator>(VecD a, VecD b) { return {a.lo > b.lo, a.hi > b.hi}; }
+    friend Mask operator!=(VecD a, VecD b) { return {a.lo != b.lo, a.hi != b.hi}; }
+};
 
 inline VecD broadcast(double v) {
-    return VecD{} + v;
+    return VecD(v);
 }
 inline VecD select(Mask m, VecD yes, VecD no) {
-    return m ? yes : no;
+    return {m.lo ? yes.lo : no.lo, m.hi ? yes.hi : no.hi};
 }
 inline VecD zeroUnless(Mask m, VecD v) {
-    return m ? v : VecD{};
+    return {m.lo ? v.lo : Reg{}, m.hi ? v.hi : Reg{}};
 }
 
 inline bool any(Mask m) {
+    const RegMask either = m.lo | m.hi;
 #if defined(__AVX512F__)
-    const __m512i bits = reinterpret_cast<__m512i>(m);
+    const __m512i bits = reinterpret_cast<__m512i>(either);
     return _mm512_test_epi64_mask(bits, bits) != 0;
 #else
     std::int64_t r = 0;
-    for (int k = 0; k < kLanes; ++k)
-        r |= m[k];
+    for (int k = 0; k < 8; ++k)
+        r |= either[k];
     return r != 0;
 #endif
 }
 
 /// Lane-wise square root; with -fno-math-errno (set for libdem) this is one vector instruction.
-inline VecD sqrt(VecD a) {
-    VecD r;
-    for (int k = 0; k < kLanes; ++k)
+inline Reg sqrt(Reg a) {
+    Reg r;
+    for (int k = 0; k < 8; ++k)
         r[k] = __builtin_sqrt(a[k]);
     return r;
+}
+inline VecD sqrt(VecD a) {
+    return {sqrt(a.lo), sqrt(a.hi)};
 }
 
 /// |a| by clearing the sign bit (as std::fabs: -0.0 becomes +0.0).
 inline VecD abs(VecD a) {
-    const Mask magnitude = Mask{} + 0x7fffffffffffffffLL;
-    return reinterpret_cast<VecD>(reinterpret_cast<Mask>(a) & magnitude);
+    const RegMask magnitude = RegMask{} + 0x7fffffffffffffffLL;
+    return {reinterpret_cast<Reg>(reinterpret_cast<RegMask>(a.lo) & magnitude),
+            reinterpret_cast<Reg>(reinterpret_cast<RegMask>(a.hi) & magnitude)};
 }
 
 inline VecD load(const double* p) {
     VecD v;
-    __builtin_memcpy(&v, p, sizeof v);
+    __builtin_memcpy(&v.lo, p, sizeof v.lo);
+    __builtin_memcpy(&v.hi, p + 8, sizeof v.hi);
     return v;
 }
 inline void store(double* p, VecD v) {
-    __builtin_memcpy(p, &v, sizeof v);
+    __builtin_memcpy(p, &v.lo, sizeof v.lo);
+    __builtin_memcpy(p + 8, &v.hi, sizeof v.hi);
 }
 
 /// What the pair kernel reads of a particle, in one 64-byte record: a block's particles and each
@@ -68,7 +109,7 @@ inline void store(double* p, VecD v) {
 struct alignas(64) ParticleRecord {
     double x, y, vx, vy, omega, radius, mass, unused;
 };
-static_assert(sizeof(ParticleRecord) == kLanes * sizeof(double));
+static_assert(sizeof(ParticleRecord) == sizeof(Reg));
 
 /// Records of kLanes particles, transposed: one field per vector.
 struct RecordLanes {
@@ -77,13 +118,15 @@ struct RecordLanes {
 
 /// Records rec[idx[0]], ..., rec[idx[kLanes - 1]] transposed: an 8 x 8 transpose in registers
 /// (three rounds of two-source shuffles, which the compiler maps to the host's instructions).
-inline RecordLanes loadTransposed(const ParticleRecord* rec, const std::uint32_t* idx) {
-    static_assert(kLanes == 8, "the transpose below is written for 8 lanes");
-    VecD r[kLanes];
-    for (int k = 0; k < kLanes; ++k)
-        r[k] = load(&rec[idx[k]].x);
-    VecD t[kLanes];
-    for (int k = 0; k < kLanes; k += 2) {
+struct RecordRegs {
+    Reg x, y, vx, vy, omega, radius, mass;
+};
+inline RecordRegs loadTransposedHalf(const ParticleRecord* rec, const std::uint32_t* idx) {
+    Reg r[8];
+    for (int k = 0; k < 8; ++k)
+        __builtin_memcpy(&r[k], &rec[idx[k]].x, sizeof(Reg));
+    Reg t[8];
+    for (int k = 0; k < 8; k += 2) {
         t[k] = __builtin_shufflevector(r[k], r[k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
         t[k + 1] = __builtin_shufflevector(r[k], r[k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
     }
@@ -91,11 +134,11 @@ inline RecordLanes loadTransposed(const ParticleRecord* rec, const std::uint32_t
     // 1 and 5, u3 fields 3 and 7; u4-u7 the same for rows 4-7.
 #define DEM_EVEN_HALVES(a, b) __builtin_shufflevector(a, b, 0, 1, 4, 5, 8, 9, 12, 13)
 #define DEM_ODD_HALVES(a, b) __builtin_shufflevector(a, b, 2, 3, 6, 7, 10, 11, 14, 15)
-    const VecD u0 = DEM_EVEN_HALVES(t[0], t[2]), u1 = DEM_ODD_HALVES(t[0], t[2]);
-    const VecD u2 = DEM_EVEN_HALVES(t[1], t[3]), u3 = DEM_ODD_HALVES(t[1], t[3]);
-    const VecD u4 = DEM_EVEN_HALVES(t[4], t[6]), u5 = DEM_ODD_HALVES(t[4], t[6]);
-    const VecD u6 = DEM_EVEN_HALVES(t[5], t[7]), u7 = DEM_ODD_HALVES(t[5], t[7]);
-    RecordLanes out;
+    const Reg u0 = DEM_EVEN_HALVES(t[0], t[2]), u1 = DEM_ODD_HALVES(t[0], t[2]);
+    const Reg u2 = DEM_EVEN_HALVES(t[1], t[3]), u3 = DEM_ODD_HALVES(t[1], t[3]);
+    const Reg u4 = DEM_EVEN_HALVES(t[4], t[6]), u5 = DEM_ODD_HALVES(t[4], t[6]);
+    const Reg u6 = DEM_EVEN_HALVES(t[5], t[7]), u7 = DEM_ODD_HALVES(t[5], t[7]);
+    RecordRegs out;
     out.x = DEM_EVEN_HALVES(u0, u4);
     out.omega = DEM_ODD_HALVES(u0, u4);
     out.vx = DEM_EVEN_HALVES(u1, u5);
@@ -106,6 +149,14 @@ inline RecordLanes loadTransposed(const ParticleRecord* rec, const std::uint32_t
 #undef DEM_EVEN_HALVES
 #undef DEM_ODD_HALVES
     return out;
+}
+
+/// Records rec[idx[0]], ..., rec[idx[kLanes - 1]] transposed, one 8 x 8 transpose per half.
+inline RecordLanes loadTransposed(const ParticleRecord* rec, const std::uint32_t* idx) {
+    static_assert(kLanes == 16, "two halves of 8 records");
+    const RecordRegs a = loadTransposedHalf(rec, idx), b = loadTransposedHalf(rec, idx + 8);
+    return {{a.x, b.x},         {a.y, b.y},           {a.vx, b.vx},    {a.vy, b.vy},
+            {a.omega, b.omega}, {a.radius, b.radius}, {a.mass, b.mass}};
 }
 
 } // namespace dem::simd

@@ -1,0 +1,73 @@
+// dem-bench-kernel: time the pair kernel alone on a fixed state, so that a change to the kernel is
+// measured without the trajectory changing under it, and the whole time step beside it.
+//
+// Usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions]
+// (dry model, rate 1e-4, dt 2.5e-3; threads from OMP_NUM_THREADS). The state after the warm-up
+// steps is frozen; each repetition evaluates the forces and advances the springs as a time step
+// does, then puts the springs back. The machine is noisy: compare builds interleaved, min of runs.
+#include "libdem/io/lammps_data.hpp"
+#include "libdem/sim/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+} // namespace
+
+int main(int argc, char** argv) try {
+    if (argc < 2 || argc > 4) {
+        std::fprintf(stderr, "usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions]\n");
+        return 2;
+    }
+    const int warm = argc > 2 ? std::atoi(argv[2]) : 500;
+    const int reps = std::max(5, argc > 3 ? std::atoi(argv[3]) : 1000);
+    dem::LammpsData d = dem::readLammpsData(argv[1]);
+    dem::LeesEdwardsBox box(d.xhi - d.xlo, d.yhi - d.ylo, 1e-4, 2.5e-3);
+    box.setOrigin(d.xlo, d.ylo);
+    box.setReference(0, d.xy, 0.0);
+    const dem::ContactParameters c;
+    const dem::SimulationSettings settings;
+    dem::Simulation sim(d.particles, box, c, settings);
+    for (int s = 0; s < warm; ++s)
+        sim.step(false);
+
+    dem::Particles p = sim.particles();
+    dem::ForceField ff(c, box.dt());
+    dem::NeighborList list(ff.interactionRange(dem::maxRadius(p)), settings.skin, ff.needsHistory(),
+                           c.rangeFactor());
+    list.build(p, sim.box());
+    dem::importHistory(list, p, sim.exportHistory());
+    const dem::TangentialHistory springs = list.history();
+    double best = 1e30;
+    for (int round = 0; round < 5; ++round) {
+        double t = 0.0;
+        for (int r = 0; r < reps / 5; ++r) {
+            const auto t0 = std::chrono::steady_clock::now();
+            ff.compute(p, sim.box(), list, nullptr, true);
+            t += seconds(t0);
+            list.history() = springs;
+        }
+        best = std::min(best, t / (reps / 5));
+    }
+    const double n = static_cast<double>(p.size());
+    std::printf("force evaluation: %.2f ns per particle (N = %zu, best of 5 rounds)\n",
+                best * 1e9 / n, p.size());
+
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int s = 0; s < reps; ++s)
+        sim.step(false);
+    std::printf("time step: %.2f ns per particle-step (%d steps on)\n",
+                seconds(t0) * 1e9 / reps / n, reps);
+    return 0;
+} catch (const std::exception& e) {
+    std::fprintf(stderr, "dem-bench-kernel: %s\n", e.what());
+    return 1;
+}
