@@ -38,6 +38,9 @@ public:
     double dt() const { return dt_; }
     /// Current image offset in x of the cell above, wrapped into [0, Lx).
     double offset() const { return offset_; }
+    /// The same offset centred into [-Lx/2, Lx/2) (LAMMPS's tilt range): the image shift the
+    /// displacement function applies, which leaves dx within one fold of the nearest image.
+    double imageOffset() const { return offset_ >= 0.5 * lx_ ? offset_ - lx_ : offset_; }
     /// x-velocity jump across the y boundary, rate * Ly.
     double shearVelocity() const { return rate_ * ly_; }
     /// Accumulated strain since shear start, kept apart from the wrapped offset (no precision
@@ -79,23 +82,21 @@ public:
         double dy = yi - yj;
         double dx = xi - xj;
         double image_vx = 0.0;
+        const double shift = imageOffset(); // exact: offset_ - Lx loses nothing (Sterbenz)
         if (dy > 0.5 * ly_) {
             dy -= ly_;
-            dx -= offset_;
+            dx -= shift;
             image_vx = rate_ * ly_;
         } else if (dy < -0.5 * ly_) {
             dy += ly_;
-            dx += offset_;
+            dx += shift;
             image_vx = -rate_ * ly_;
         }
-        // dx lies in (-2 Lx, 2 Lx): two folds at most.
-        if (dx > 0.5 * lx_) {
+        // dx lies in (-3/2 Lx, 3/2 Lx): one exact fold at most.
+        if (dx > 0.5 * lx_)
             dx -= lx_;
-            if (dx > 0.5 * lx_) dx -= lx_;
-        } else if (dx < -0.5 * lx_) {
+        else if (dx < -0.5 * lx_)
             dx += lx_;
-            if (dx < -0.5 * lx_) dx += lx_;
-        }
         return {dx, dy, image_vx};
     }
 

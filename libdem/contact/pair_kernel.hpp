@@ -61,7 +61,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
     double* __restrict hist_x = Friction::hasHistory ? list.history().sx.data() : nullptr;
     double* __restrict hist_y = Friction::hasHistory ? list.history().sy.data() : nullptr;
     const double lx = box.lx(), ly = box.ly(), half_lx = 0.5 * lx, half_ly = 0.5 * ly;
-    const double offset = box.offset(), image_speed = box.shearRate() * ly;
+    const double offset = box.imageOffset(), image_speed = box.shearRate() * ly;
 
 #pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
@@ -89,10 +89,8 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                 image_vx = select(up, simd::broadcast(image_speed),
                                   zeroUnless(down, simd::broadcast(-image_speed)));
             }
-            for (int fold = 0; fold < (Sheared ? 2 : 1); ++fold)
-                dx = select(dx > half_lx, dx - lx, dx);
-            for (int fold = 0; fold < (Sheared ? 2 : 1); ++fold)
-                dx = select(dx < -half_lx, dx + lx, dx);
+            const Mask right = dx > half_lx, left = dx < -half_lx; // at most one fold
+            dx = select(right, dx - lx, select(left, dx + lx, dx));
 
             const VecD rsq = dx * dx + dy * dy;
             const VecD radsum = I.radius + J.radius;
