@@ -112,17 +112,27 @@ ForceField::ForceField(const ContactParameters& c, double dt) : params_(c), dt_(
         selectDamping<NoCohesion>(c, kernels_);
 }
 
-void ForceField::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& list,
-                         ParticleVirials* sample, bool update_history) {
-    if (sample && sample->size() != p.size()) sample->resize(p.size());
+void gatherRecords(const Particles& p, const NeighborList& list,
+                   std::vector<simd::ParticleRecord>& records) {
     const std::vector<std::uint32_t>& order = list.kernelOrder();
-    records_.resize(order.size());
-    simd::ParticleRecord* __restrict rec = records_.data();
+    records.resize(order.size());
+    simd::ParticleRecord* __restrict rec = records.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < order.size(); ++k) {
         const std::uint32_t i = order[k];
         rec[k] = {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.radius[i], p.mass[i], 0.0};
     }
+}
+
+void ForceField::compute(const std::vector<simd::ParticleRecord>& records, Particles& p,
+                         const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
+                         bool update_history) {
+    if (records.size() != list.kernelOrder().size())
+        throw std::logic_error("ForceField::compute: " + std::to_string(records.size()) +
+                               " records for a list of " +
+                               std::to_string(list.kernelOrder().size()) + " kernel positions");
+    if (sample && sample->size() != p.size()) sample->resize(p.size());
+    const simd::ParticleRecord* rec = records.data();
     if (params_.hasDamping() && reduced_mass_build_ != list.buildCount()) {
         // Per list entry, once per build: the kernel then divides only where it must.
         reduced_mass_.assign(list.tableSize(), 0.0);

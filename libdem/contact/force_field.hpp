@@ -22,9 +22,11 @@ public:
     /// step, the full ones at set-up). `sample` non-null fills the per-particle virials.
     /// `update_history` false evaluates the tangential springs without advancing them, as LAMMPS
     /// does during run set-up.
-    /// The kernel reads the particles as records in the list's kernel order, refreshed here.
-    void compute(Particles& p, const LeesEdwardsBox& box, NeighborList& list,
-                 ParticleVirials* sample, bool update_history);
+    /// The kernel reads the particles as `records`, in the list's kernel order (padding included),
+    /// which the caller keeps current (gatherRecords, or the integrator's drift pass).
+    void compute(const std::vector<simd::ParticleRecord>& records, Particles& p,
+                 const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
+                 bool update_history);
 
     const ContactParameters& parameters() const { return params_; }
     double dt() const { return dt_; }
@@ -43,10 +45,13 @@ private:
     ContactParameters params_;
     double dt_;
     Kernel kernels_[2][2][2]; ///< [sheared][sample][update_history]
-    std::vector<simd::ParticleRecord> records_;
     std::vector<double>
         reduced_mass_; ///< per list entry, for the list of build reduced_mass_build_
     std::int64_t reduced_mass_build_ = -1;
 };
+
+/// The kernel's records of the particles, in the list's kernel order (padding included).
+void gatherRecords(const Particles& p, const NeighborList& list,
+                   std::vector<simd::ParticleRecord>& records);
 
 } // namespace dem

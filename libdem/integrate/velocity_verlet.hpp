@@ -3,6 +3,7 @@
 // v += (dt/2) f/m; x += dt v; omega += (dt/2) tau/I before the force evaluation, and
 // v += (dt/2) f/m; omega += (dt/2) tau/I after it. I = m r^2 / 2. Units: sqrt(m0/kn) for dt.
 #include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
 #include <vector>
@@ -24,11 +25,15 @@ struct DriftOutcome {
     double max_displacement_sq = 0.0; ///< largest |x - reference|^2
 };
 
-/// First half-kick and drift, the largest squared displacement from the references `ref_x`,
-/// `ref_y`, and the periodic wrap into `box` (moving each wrapped particle's reference with it).
-/// Nothing is wrapped when a value is not finite (the caller reports the particle).
+/// The start of a step, in one pass over the particles: the previous step's second half-kick when
+/// it was left pending (`pending_half_kick`), the first half-kick and drift, the largest squared
+/// displacement from the references `ref_x`, `ref_y`, the periodic wrap into `box` (moving each
+/// wrapped particle's reference with it), and the pair kernel's records: records[i] for particle
+/// i, so the particles must be stored in the list's kernel order. The two half-kicks stay two
+/// roundings, as in LAMMPS. Nothing is wrapped when a value is not finite (the caller reports).
 DriftOutcome kickDriftWrap(Particles& p, const KickFactors& k, const LeesEdwardsBox& box,
-                           double* ref_x, double* ref_y);
+                           double* ref_x, double* ref_y, bool pending_half_kick,
+                           simd::ParticleRecord* records);
 /// Second half-kick, with the forces of the new positions.
 void kick(Particles& p, const KickFactors& k);
 

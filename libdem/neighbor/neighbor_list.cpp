@@ -267,6 +267,22 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     ++builds_;
 }
 
+std::vector<std::uint32_t> NeighborList::renumberToKernelOrder() {
+    const std::size_t n = position_.size();
+    std::vector<std::uint32_t> old_of(order_.begin(), order_.begin() + static_cast<long>(n));
+    std::vector<double> scratch(n);
+    for (std::vector<double>* v : {&ref_x_, &ref_y_, &build_x_, &build_y_}) {
+        for (std::size_t k = 0; k < n; ++k)
+            scratch[k] = (*v)[old_of[k]];
+        v->swap(scratch);
+    }
+    for (std::size_t k = 0; k < order_.size(); ++k)
+        order_[k] = static_cast<std::uint32_t>(std::min(k, n - 1));
+    for (std::size_t k = 0; k < n; ++k)
+        position_[k] = static_cast<std::uint32_t>(k);
+    return old_of;
+}
+
 NeighborList::BuildRecord NeighborList::buildRecord() const {
     return {build_step_, build_offset_, build_strain_, build_x_, build_y_, ref_x_, ref_y_};
 }

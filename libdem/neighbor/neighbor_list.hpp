@@ -70,6 +70,11 @@ public:
     /// Rebuild from the current positions; histories of pairs present in both lists are kept.
     void build(const Particles& p, const LeesEdwardsBox& box);
 
+    /// Renumber the caller's storage to the kernel order of the last build: afterwards particle k
+    /// of the storage must be the one at kernel position k (kernelOrder() becomes the identity).
+    /// Returns the permutation to apply, new index -> old index. The springs stay where they are.
+    std::vector<std::uint32_t> renumberToKernelOrder();
+
     /// What determines the list: the positions it was built from and the box at that step, plus
     /// the references the skin criterion measures displacements from (the build positions moved
     /// with every periodic wrap since). Stored in checkpoints, so a restart rebuilds the very

@@ -4,6 +4,7 @@
 // list is full; the particle pressure p_i^(c) uses the conservative parts of W_i alone.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace dem {
@@ -35,6 +36,14 @@ public:
     std::size_t size() const { return per_particle_.size(); }
     void store(std::size_t i, const VirialAccumulator& a) { per_particle_[i] = a; }
     const VirialAccumulator& operator[](std::size_t i) const { return per_particle_[i]; }
+    /// Follow a renumbering of the particles: entry k becomes the old entry old_of[k].
+    void renumber(const std::vector<std::uint32_t>& old_of) {
+        if (per_particle_.size() != old_of.size()) return; // nothing sampled yet
+        std::vector<VirialAccumulator> out(old_of.size());
+        for (std::size_t k = 0; k < old_of.size(); ++k)
+            out[k] = per_particle_[old_of[k]];
+        per_particle_.swap(out);
+    }
 
 private:
     std::vector<VirialAccumulator> per_particle_;

@@ -79,24 +79,60 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
     profile_.bins =
         settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
     wrapIntoBox();
-    // Store the particles in the cell order of a first list (a function of the positions), then
-    // build the list of that storage.
-    list_.build(particles_, box_);
-    const std::size_t n = particles_.size();
-    std::vector<std::uint32_t> spatial(list_.kernelOrder().begin(),
-                                       list_.kernelOrder().begin() + static_cast<long>(n));
-    Particles by_id = std::move(particles_);
-    gather(by_id, spatial, particles_);
-    by_id_.resize(n);
-    for (std::size_t k = 0; k < n; ++k)
-        by_id_[spatial[k]] = static_cast<std::uint32_t>(k);
-    list_.build(particles_, box_); // no springs yet: nothing to carry across the reordering
+    by_id_.resize(particles_.size());
+    for (std::size_t m = 0; m < by_id_.size(); ++m)
+        by_id_[m] = static_cast<std::uint32_t>(m);
     kick_factors_ = kickFactors(particles_, box_.dt());
+    rebuildList();
+}
+
+void Simulation::rebuildList() {
+    list_.build(particles_, box_);
+    adoptKernelOrder();
+}
+
+void Simulation::adoptKernelOrder() {
+    const std::vector<std::uint32_t> old_of = list_.renumberToKernelOrder();
+    bool identity = true;
+    for (std::size_t k = 0; k < old_of.size() && identity; ++k)
+        identity = old_of[k] == k;
+    if (!identity) {
+        Particles renumbered;
+        gather(particles_, old_of, renumbered);
+        particles_ = std::move(renumbered);
+        KickFactors k = kick_factors_;
+        std::vector<std::uint32_t> new_of(old_of.size());
+        for (std::size_t m = 0; m < old_of.size(); ++m) {
+            k.velocity[m] = kick_factors_.velocity[old_of[m]];
+            k.spin[m] = kick_factors_.spin[old_of[m]];
+            new_of[old_of[m]] = static_cast<std::uint32_t>(m);
+        }
+        kick_factors_ = std::move(k);
+        for (std::uint32_t& i : by_id_)
+            i = new_of[i];
+        virials_.renumber(old_of);
+    }
+    gatherRecords(particles_, list_, records_);
+}
+
+void Simulation::completeHalfKick() {
+    if (!half_kick_pending_) return;
+    kick(particles_, kick_factors_);
+    half_kick_pending_ = false;
 }
 
 const Particles& Simulation::particles() const {
     if (by_id_view_stale_ && !by_id_view_changed_) {
         gather(particles_, by_id_, by_id_view_);
+        if (half_kick_pending_) { // the owed half-kick, as kick() would apply it
+            Particles& v = by_id_view_;
+            for (std::size_t m = 0; m < by_id_.size(); ++m) {
+                const std::uint32_t i = by_id_[m];
+                v.vx[m] += kick_factors_.velocity[i] * v.fx[m];
+                v.vy[m] += kick_factors_.velocity[i] * v.fy[m];
+                v.omega[m] += kick_factors_.spin[i] * v.torque[m];
+            }
+        }
         by_id_view_stale_ = false;
     }
     return by_id_view_;
@@ -111,6 +147,7 @@ Particles& Simulation::particles() {
 void Simulation::absorbChanges() {
     if (!by_id_view_changed_) return;
     scatter(by_id_view_, by_id_, particles_);
+    half_kick_pending_ = false; // the view held the kicked velocities
     kick_factors_ = kickFactors(particles_, box_.dt());
     by_id_view_changed_ = false;
     by_id_view_stale_ = false;
@@ -135,6 +172,7 @@ void Simulation::restoreNeighborList(const NeighborList::BuildRecord& record) {
         internal.ref_y[k] = record.ref_y[m];
     }
     list_.restore(particles_, box_, internal);
+    adoptKernelOrder();
 }
 
 NeighborList::BuildRecord Simulation::neighborListRecord() const {
@@ -171,7 +209,8 @@ void Simulation::wrapIntoBox() {
 }
 
 void Simulation::evaluate(bool sample, bool update_history) {
-    force_field_.compute(particles_, box_, list_, sample ? &virials_ : nullptr, update_history);
+    force_field_.compute(records_, particles_, box_, list_, sample ? &virials_ : nullptr,
+                         update_history);
     if (settings_.drag > 0.0) {
         Particles& p = particles_;
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -183,7 +222,11 @@ void Simulation::evaluate(bool sample, bool update_history) {
 
 void Simulation::setup(bool sample) {
     absorbChanges();
-    if (list_.needsRebuild(particles_, box_)) list_.build(particles_, box_);
+    completeHalfKick();
+    if (list_.needsRebuild(particles_, box_))
+        rebuildList();
+    else
+        gatherRecords(particles_, list_, records_); // the state may have been changed
     evaluate(sample, false);
     stateChanged();
     if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
@@ -194,14 +237,18 @@ void Simulation::step(bool sample) {
     stateChanged();
     box_.setStep(box_.step() + 1);
     const DriftOutcome drift =
-        kickDriftWrap(particles_, kick_factors_, box_, list_.referenceX(), list_.referenceY());
+        kickDriftWrap(particles_, kick_factors_, box_, list_.referenceX(), list_.referenceY(),
+                      half_kick_pending_, records_.data());
+    half_kick_pending_ = false;
     if (!drift.finite) checkFinite();
-    if (list_.advance(drift.max_displacement_sq, box_)) list_.build(particles_, box_);
+    if (list_.advance(drift.max_displacement_sq, box_)) rebuildList();
     evaluate(sample, true);
-    kick(particles_, kick_factors_);
     if (sample) {
+        kick(particles_, kick_factors_);
         observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
         checkOverlap();
+    } else {
+        half_kick_pending_ = true;
     }
 }
 

@@ -40,9 +40,10 @@ public:
     /// Validates the state (finite, positive radii and masses, ascending unique ids) and builds the
     /// first neighbour list. Throws std::invalid_argument naming the culprit.
     ///
-    /// Inside, the particles are stored in a spatial order (the first list's cell order), whatever
-    /// the order of their ids, so that each thread's particles are neighbours in space and in
-    /// memory. Everything the class hands out (particles(), records, pressures) is in id order.
+    /// Inside, the particles are stored in the neighbour list's kernel order (a spatial order,
+    /// renewed at every build), whatever the order of their ids, so that each thread's particles
+    /// are neighbours in space and in memory and one pass over them serves integrator and kernel.
+    /// Everything the class hands out (particles(), records, pressures) is in id order.
     Simulation(Particles particles, LeesEdwardsBox box, const ContactParameters& contact,
                const SimulationSettings& settings);
 
@@ -90,8 +91,15 @@ private:
     void absorbChanges();
     /// After changing particles_: particles() must be refreshed.
     void stateChanged() { by_id_view_stale_ = true; }
+    /// Rebuild the neighbour list and store the particles in its kernel order.
+    void rebuildList();
+    /// Renumber the storage (and everything stored by particle) to the list's kernel order, and
+    /// gather the kernel's records.
+    void adoptKernelOrder();
+    /// The second half-kick of the last step, when it was deferred to the next drift pass.
+    void completeHalfKick();
 
-    Particles particles_;              ///< in the internal (spatial) order
+    Particles particles_; ///< in the internal order: the list's kernel order, renewed per build
     std::vector<std::uint32_t> by_id_; ///< by_id_[m]: internal index of the m-th particle by id
     mutable Particles by_id_view_;     ///< particles() (id order)
     mutable bool by_id_view_stale_ = true;
@@ -101,6 +109,12 @@ private:
     SimulationSettings settings_;
     NeighborList list_;
     KickFactors kick_factors_;
+    /// The pair kernel's copy of the particles, index for index; written by the drift pass.
+    std::vector<simd::ParticleRecord> records_;
+    /// The last step's second half-kick is owed: the next step's drift pass applies it (one pass
+    /// over the particles instead of two), or completeHalfKick() before the state is looked at.
+    /// particles() hands out the state with it applied.
+    bool half_kick_pending_ = false;
     ParticleVirials virials_;
     FlowProfile profile_;
     Observables observables_;

@@ -116,39 +116,57 @@ struct RecordLanes {
     VecD x, y, vx, vy, omega, radius, mass;
 };
 
-/// Records rec[idx[0]], ..., rec[idx[kLanes - 1]] transposed: an 8 x 8 transpose in registers
-/// (three rounds of two-source shuffles, which the compiler maps to the host's instructions).
+/// An 8 x 8 transpose in registers: out[c][r] = in[r][c] (three rounds of two-source shuffles,
+/// which the compiler maps to the host's instructions). Records to fields and fields to records.
+inline void transpose8(const Reg (&in)[8], Reg (&out)[8]) {
+    Reg t[8];
+    for (int k = 0; k < 8; k += 2) {
+        t[k] = __builtin_shufflevector(in[k], in[k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+        t[k + 1] = __builtin_shufflevector(in[k], in[k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+    }
+    // Pairs of 128-bit halves: u0 holds columns 0 and 4 of rows 0-3, u1 columns 2 and 6, u2
+    // columns 1 and 5, u3 columns 3 and 7; u4-u7 the same for rows 4-7.
+    const auto even = [](Reg a, Reg b) {
+        return __builtin_shufflevector(a, b, 0, 1, 4, 5, 8, 9, 12, 13);
+    };
+    const auto odd = [](Reg a, Reg b) {
+        return __builtin_shufflevector(a, b, 2, 3, 6, 7, 10, 11, 14, 15);
+    };
+    const Reg u0 = even(t[0], t[2]), u1 = odd(t[0], t[2]);
+    const Reg u2 = even(t[1], t[3]), u3 = odd(t[1], t[3]);
+    const Reg u4 = even(t[4], t[6]), u5 = odd(t[4], t[6]);
+    const Reg u6 = even(t[5], t[7]), u7 = odd(t[5], t[7]);
+    out[0] = even(u0, u4);
+    out[4] = odd(u0, u4);
+    out[2] = even(u1, u5);
+    out[6] = odd(u1, u5);
+    out[1] = even(u2, u6);
+    out[5] = odd(u2, u6);
+    out[3] = even(u3, u7);
+    out[7] = odd(u3, u7);
+}
+
+/// Records rec[idx[0]], ..., rec[idx[7]], one field per register.
 struct RecordRegs {
     Reg x, y, vx, vy, omega, radius, mass;
 };
 inline RecordRegs loadTransposedHalf(const ParticleRecord* rec, const std::uint32_t* idx) {
-    Reg r[8];
+    Reg rows[8];
     for (int k = 0; k < 8; ++k)
-        __builtin_memcpy(&r[k], &rec[idx[k]].x, sizeof(Reg));
-    Reg t[8];
-    for (int k = 0; k < 8; k += 2) {
-        t[k] = __builtin_shufflevector(r[k], r[k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
-        t[k + 1] = __builtin_shufflevector(r[k], r[k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
-    }
-    // Pairs of 128-bit halves: u0 holds fields 0 and 4 of rows 0-3, u1 fields 2 and 6, u2 fields
-    // 1 and 5, u3 fields 3 and 7; u4-u7 the same for rows 4-7.
-#define DEM_EVEN_HALVES(a, b) __builtin_shufflevector(a, b, 0, 1, 4, 5, 8, 9, 12, 13)
-#define DEM_ODD_HALVES(a, b) __builtin_shufflevector(a, b, 2, 3, 6, 7, 10, 11, 14, 15)
-    const Reg u0 = DEM_EVEN_HALVES(t[0], t[2]), u1 = DEM_ODD_HALVES(t[0], t[2]);
-    const Reg u2 = DEM_EVEN_HALVES(t[1], t[3]), u3 = DEM_ODD_HALVES(t[1], t[3]);
-    const Reg u4 = DEM_EVEN_HALVES(t[4], t[6]), u5 = DEM_ODD_HALVES(t[4], t[6]);
-    const Reg u6 = DEM_EVEN_HALVES(t[5], t[7]), u7 = DEM_ODD_HALVES(t[5], t[7]);
-    RecordRegs out;
-    out.x = DEM_EVEN_HALVES(u0, u4);
-    out.omega = DEM_ODD_HALVES(u0, u4);
-    out.vx = DEM_EVEN_HALVES(u1, u5);
-    out.mass = DEM_ODD_HALVES(u1, u5);
-    out.y = DEM_EVEN_HALVES(u2, u6);
-    out.radius = DEM_ODD_HALVES(u2, u6);
-    out.vy = DEM_EVEN_HALVES(u3, u7);
-#undef DEM_EVEN_HALVES
-#undef DEM_ODD_HALVES
-    return out;
+        __builtin_memcpy(&rows[k], &rec[idx[k]].x, sizeof(Reg));
+    Reg f[8];
+    transpose8(rows, f);
+    return {f[0], f[1], f[2], f[3], f[4], f[5], f[6]};
+}
+
+/// The records of 8 consecutive particles from their fields (the last field is zero).
+inline void storeRecords(ParticleRecord* rec, Reg x, Reg y, Reg vx, Reg vy, Reg omega, Reg radius,
+                         Reg mass) {
+    const Reg fields[8] = {x, y, vx, vy, omega, radius, mass, Reg{}};
+    Reg rows[8];
+    transpose8(fields, rows);
+    for (int k = 0; k < 8; ++k)
+        __builtin_memcpy(&rec[k].x, &rows[k], sizeof(Reg));
 }
 
 /// Records rec[idx[0]], ..., rec[idx[kLanes - 1]] transposed, one 8 x 8 transpose per half.
