@@ -54,7 +54,7 @@ public:
     /// cannot interact (the minimum-image distance changes by at most the sum of the two
     /// displacements and the offset change). The block's later slots are skipped unread: they
     /// hold no interaction and no spring, so skipping them changes no bit.
-    std::uint32_t reachableSlots(std::size_t b) const {
+    [[gnu::always_inline]] std::uint32_t reachableSlots(std::size_t b) const {
         if (!skip_unreachable_) return block_slots_[b];
         const double reach = approach_ + 1e-9 * (1.0 + skin_); // far above rounding
         const double* gap = slot_gap_.data() + block_start_[b] / kLanes;

@@ -12,6 +12,9 @@
 
 namespace dem::simd {
 
+// Every helper here is a few instructions that must melt into the kernel's loop (always_inline):
+// a call would pass a block's registers through memory.
+
 /// One register of the host's natural width for doubles (a zmm with AVX-512).
 using Reg = double __attribute__((vector_size(8 * sizeof(double))));
 using RegMask = std::int64_t __attribute__((vector_size(8 * sizeof(std::int64_t))));
@@ -24,11 +27,15 @@ inline constexpr int kLanes = 16;
 /// Result of comparing two VecD: all bits set in a lane where the comparison holds.
 struct Mask {
     RegMask lo{}, hi{};
-    friend Mask operator&(Mask a, Mask b) { return {a.lo & b.lo, a.hi & b.hi}; }
-    friend Mask operator|(Mask a, Mask b) { return {a.lo | b.lo, a.hi | b.hi}; }
-    friend Mask operator~(Mask a) { return {~a.lo, ~a.hi}; }
-    Mask& operator|=(Mask b) { return *this = *this | b; }
-    Mask& operator&=(Mask b) { return *this = *this & b; }
+    [[gnu::always_inline]] friend Mask operator&(Mask a, Mask b) {
+        return {a.lo & b.lo, a.hi & b.hi};
+    }
+    [[gnu::always_inline]] friend Mask operator|(Mask a, Mask b) {
+        return {a.lo | b.lo, a.hi | b.hi};
+    }
+    [[gnu::always_inline]] friend Mask operator~(Mask a) { return {~a.lo, ~a.hi}; }
+    [[gnu::always_inline]] Mask& operator|=(Mask b) { return *this = *this | b; }
+    [[gnu::always_inline]] Mask& operator&=(Mask b) { return *this = *this & b; }
 };
 
 /// kLanes doubles as two registers; every operation applies to both halves, so the compiler emits
@@ -36,33 +43,48 @@ struct Mask {
 struct VecD {
     Reg lo{}, hi{};
     VecD() = default;
-    VecD(Reg l, Reg h) : lo(l), hi(h) {}
-    VecD(double s) : lo(Reg{} + s), hi(Reg{} + s) {} // NOLINT: scalars broadcast implicitly
-    double operator[](int l) const { return l < 8 ? lo[l] : hi[l - 8]; }
+    [[gnu::always_inline]] VecD(Reg l, Reg h) : lo(l), hi(h) {}
+    [[gnu::always_inline]] VecD(double s)
+        : lo(Reg{} + s), hi(Reg{} + s) {} // NOLINT: scalars broadcast implicitly
+    [[gnu::always_inline]] double operator[](int l) const { return l < 8 ? lo[l] : hi[l - 8]; }
 
-    friend VecD operator+(VecD a, VecD b) { return {a.lo + b.lo, a.hi + b.hi}; }
-    friend VecD operator-(VecD a, VecD b) { return {a.lo - b.lo, a.hi - b.hi}; }
-    friend VecD operator*(VecD a, VecD b) { return {a.lo * b.lo, a.hi * b.hi}; }
-    friend VecD operator/(VecD a, VecD b) { return {a.lo / b.lo, a.hi / b.hi}; }
-    friend VecD operator-(VecD a) { return {-a.lo, -a.hi}; }
-    VecD& operator+=(VecD b) { return *this = *this + b; }
-    VecD& operator-=(VecD b) { return *this = *this - b; }
-    friend Mask operator<(VecD a, VecD b) { return {a.lo < b.lo, a.hi < b.hi}; }
-    friend Mask operator>(VecD a, VecD b) { return {a.lo > b.lo, a.hi > b.hi}; }
-    friend Mask operator!=(VecD a, VecD b) { return {a.lo != b.lo, a.hi != b.hi}; }
+    [[gnu::always_inline]] friend VecD operator+(VecD a, VecD b) {
+        return {a.lo + b.lo, a.hi + b.hi};
+    }
+    [[gnu::always_inline]] friend VecD operator-(VecD a, VecD b) {
+        return {a.lo - b.lo, a.hi - b.hi};
+    }
+    [[gnu::always_inline]] friend VecD operator*(VecD a, VecD b) {
+        return {a.lo * b.lo, a.hi * b.hi};
+    }
+    [[gnu::always_inline]] friend VecD operator/(VecD a, VecD b) {
+        return {a.lo / b.lo, a.hi / b.hi};
+    }
+    [[gnu::always_inline]] friend VecD operator-(VecD a) { return {-a.lo, -a.hi}; }
+    [[gnu::always_inline]] VecD& operator+=(VecD b) { return *this = *this + b; }
+    [[gnu::always_inline]] VecD& operator-=(VecD b) { return *this = *this - b; }
+    [[gnu::always_inline]] friend Mask operator<(VecD a, VecD b) {
+        return {a.lo < b.lo, a.hi < b.hi};
+    }
+    [[gnu::always_inline]] friend Mask operator>(VecD a, VecD b) {
+        return {a.lo > b.lo, a.hi > b.hi};
+    }
+    [[gnu::always_inline]] friend Mask operator!=(VecD a, VecD b) {
+        return {a.lo != b.lo, a.hi != b.hi};
+    }
 };
 
-inline VecD broadcast(double v) {
+[[gnu::always_inline]] inline VecD broadcast(double v) {
     return VecD(v);
 }
-inline VecD select(Mask m, VecD yes, VecD no) {
+[[gnu::always_inline]] inline VecD select(Mask m, VecD yes, VecD no) {
     return {m.lo ? yes.lo : no.lo, m.hi ? yes.hi : no.hi};
 }
-inline VecD zeroUnless(Mask m, VecD v) {
+[[gnu::always_inline]] inline VecD zeroUnless(Mask m, VecD v) {
     return {m.lo ? v.lo : Reg{}, m.hi ? v.hi : Reg{}};
 }
 
-inline bool any(Mask m) {
+[[gnu::always_inline]] inline bool any(Mask m) {
     const RegMask either = m.lo | m.hi;
 #if defined(__AVX512F__)
     const __m512i bits = reinterpret_cast<__m512i>(either);
@@ -76,30 +98,30 @@ inline bool any(Mask m) {
 }
 
 /// Lane-wise square root; with -fno-math-errno (set for libdem) this is one vector instruction.
-inline Reg sqrt(Reg a) {
+[[gnu::always_inline]] inline Reg sqrt(Reg a) {
     Reg r;
     for (int k = 0; k < 8; ++k)
         r[k] = __builtin_sqrt(a[k]);
     return r;
 }
-inline VecD sqrt(VecD a) {
+[[gnu::always_inline]] inline VecD sqrt(VecD a) {
     return {sqrt(a.lo), sqrt(a.hi)};
 }
 
 /// |a| by clearing the sign bit (as std::fabs: -0.0 becomes +0.0).
-inline VecD abs(VecD a) {
+[[gnu::always_inline]] inline VecD abs(VecD a) {
     const RegMask magnitude = RegMask{} + 0x7fffffffffffffffLL;
     return {reinterpret_cast<Reg>(reinterpret_cast<RegMask>(a.lo) & magnitude),
             reinterpret_cast<Reg>(reinterpret_cast<RegMask>(a.hi) & magnitude)};
 }
 
-inline VecD load(const double* p) {
+[[gnu::always_inline]] inline VecD load(const double* p) {
     VecD v;
     __builtin_memcpy(&v.lo, p, sizeof v.lo);
     __builtin_memcpy(&v.hi, p + 8, sizeof v.hi);
     return v;
 }
-inline void store(double* p, VecD v) {
+[[gnu::always_inline]] inline void store(double* p, VecD v) {
     __builtin_memcpy(p, &v.lo, sizeof v.lo);
     __builtin_memcpy(p + 8, &v.hi, sizeof v.hi);
 }
@@ -118,7 +140,7 @@ struct RecordLanes {
 
 /// An 8 x 8 transpose in registers: out[c][r] = in[r][c] (three rounds of two-source shuffles,
 /// which the compiler maps to the host's instructions). Records to fields and fields to records.
-inline void transpose8(const Reg (&in)[8], Reg (&out)[8]) {
+[[gnu::always_inline]] inline void transpose8(const Reg (&in)[8], Reg (&out)[8]) {
     Reg t[8];
     for (int k = 0; k < 8; k += 2) {
         t[k] = __builtin_shufflevector(in[k], in[k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
@@ -150,7 +172,8 @@ inline void transpose8(const Reg (&in)[8], Reg (&out)[8]) {
 struct RecordRegs {
     Reg x, y, vx, vy, omega, radius, mass;
 };
-inline RecordRegs loadTransposedHalf(const ParticleRecord* rec, const std::uint32_t* idx) {
+[[gnu::always_inline]] inline RecordRegs loadTransposedHalf(const ParticleRecord* rec,
+                                                            const std::uint32_t* idx) {
     Reg rows[8];
     for (int k = 0; k < 8; ++k)
         __builtin_memcpy(&rows[k], &rec[idx[k]].x, sizeof(Reg));
@@ -160,8 +183,8 @@ inline RecordRegs loadTransposedHalf(const ParticleRecord* rec, const std::uint3
 }
 
 /// The records of 8 consecutive particles from their fields (the last field is zero).
-inline void storeRecords(ParticleRecord* rec, Reg x, Reg y, Reg vx, Reg vy, Reg omega, Reg radius,
-                         Reg mass) {
+[[gnu::always_inline]] inline void storeRecords(ParticleRecord* rec, Reg x, Reg y, Reg vx, Reg vy,
+                                                Reg omega, Reg radius, Reg mass) {
     const Reg fields[8] = {x, y, vx, vy, omega, radius, mass, Reg{}};
     Reg rows[8];
     transpose8(fields, rows);
@@ -170,7 +193,8 @@ inline void storeRecords(ParticleRecord* rec, Reg x, Reg y, Reg vx, Reg vy, Reg 
 }
 
 /// Records rec[idx[0]], ..., rec[idx[kLanes - 1]] transposed, one 8 x 8 transpose per half.
-inline RecordLanes loadTransposed(const ParticleRecord* rec, const std::uint32_t* idx) {
+[[gnu::always_inline]] inline RecordLanes loadTransposed(const ParticleRecord* rec,
+                                                         const std::uint32_t* idx) {
     static_assert(kLanes == 16, "two halves of 8 records");
     const RecordRegs a = loadTransposedHalf(rec, idx), b = loadTransposedHalf(rec, idx + 8);
     return {{a.x, b.x},         {a.y, b.y},           {a.vx, b.vx},    {a.vy, b.vy},
