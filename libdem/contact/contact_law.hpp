@@ -76,6 +76,21 @@ struct CoulombFriction {
     double mu;
     double dt;
 
+    /// LAMMPS's truncation of slipping contacts to the Coulomb cap, for one register of lanes.
+    [[gnu::always_inline]] static void truncate(simd::RegMask near, simd::Reg fs_sq, simd::Reg fn,
+                                                simd::RegMask spring_nonzero, simd::Reg& sx,
+                                                simd::Reg& sy, simd::Reg& fs1, simd::Reg& fs2) {
+        if (!simd::any(near)) return;
+        const simd::Reg fs = simd::sqrt(fs_sq);
+        const simd::RegMask slipping = fs > fn;
+        const simd::Reg scale = fn / (slipping ? fs : simd::Reg{} + 1.0);
+        const simd::RegMask rescale = slipping & spring_nonzero;
+        sx = rescale ? scale * sx : sx;
+        sy = rescale ? scale * sy : sy;
+        fs1 = slipping ? (spring_nonzero ? fs1 * scale : simd::Reg{}) : fs1;
+        fs2 = slipping ? (spring_nonzero ? fs2 * scale : simd::Reg{}) : fs2;
+    }
+
     /// Advances the springs (sx, sy) of a batch of contacts in place and returns the tangential
     /// force on i in (fs1, fs2). vt1, vt2: tangential relative velocity of the surfaces at the
     /// contact (LAMMPS vtr); normal_force_over_r: the contact's (elastic + dissipative) F_n / r.
@@ -100,15 +115,11 @@ struct CoulombFriction {
         // The Coulomb test |f_s| > f_n needs a square root and the truncation a division; most
         // batches have no lane near the cap, and a margin of 1e-9 on the squares (far above
         // their rounding) proves it without either. Lanes near the cap take LAMMPS's exact test.
-        if (!simd::any(fs_sq > (1.0 - 1e-9) * (fn * fn))) return;
-        const VecD fs = simd::sqrt(fs_sq);
-        const Mask slipping = fs > fn;
-        const VecD scale = fn / simd::select(slipping, fs, simd::broadcast(1.0));
-        const Mask rescale = slipping & spring_nonzero;
-        sx = simd::select(rescale, scale * sx, sx);
-        sy = simd::select(rescale, scale * sy, sy);
-        fs1 = simd::select(slipping, simd::zeroUnless(spring_nonzero, fs1 * scale), fs1);
-        fs2 = simd::select(slipping, simd::zeroUnless(spring_nonzero, fs2 * scale), fs2);
+        const Mask near = fs_sq > (1.0 - 1e-9) * (fn * fn);
+        if (!simd::any(near)) return;
+        // Each register of lanes takes the exact test only where one of its own lanes is near.
+        truncate(near.lo, fs_sq.lo, fn.lo, spring_nonzero.lo, sx.lo, sy.lo, fs1.lo, fs2.lo);
+        truncate(near.hi, fs_sq.hi, fn.hi, spring_nonzero.hi, sx.hi, sy.hi, fs1.hi, fs2.hi);
     }
 };
 

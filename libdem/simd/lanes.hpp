@@ -84,17 +84,19 @@ struct VecD {
     return {m.lo ? v.lo : Reg{}, m.hi ? v.hi : Reg{}};
 }
 
-[[gnu::always_inline]] inline bool any(Mask m) {
-    const RegMask either = m.lo | m.hi;
+[[gnu::always_inline]] inline bool any(RegMask m) {
 #if defined(__AVX512F__)
-    const __m512i bits = reinterpret_cast<__m512i>(either);
+    const __m512i bits = reinterpret_cast<__m512i>(m);
     return _mm512_test_epi64_mask(bits, bits) != 0;
 #else
     std::int64_t r = 0;
     for (int k = 0; k < 8; ++k)
-        r |= either[k];
+        r |= m[k];
     return r != 0;
 #endif
+}
+[[gnu::always_inline]] inline bool any(Mask m) {
+    return any(m.lo | m.hi);
 }
 
 /// Lane-wise square root; with -fno-math-errno (set for libdem) this is one vector instruction.
