@@ -94,15 +94,20 @@ def tile(src, dst, k):
 
 
 WHERE_THE_TIME_GOES = """
-Where the time goes: the pair kernel is about 60 % of a step. Particles are visited in cell order
-in blocks of 8 (one per AVX-512 lane) that walk their neighbour rows together; rows are stored
-slot-major and sorted by separation beyond the interaction range, blocks are balanced by their
-number of contacts, a slot where no lane touches is skipped and slots that cannot have closed in
-since the build are not read; every particle sums its own forces (no scatter, bitwise the same
-for any thread count or storage order).
-The neighbour record loads are transposed in registers. The Coulomb cap is first tested on squares,
-so the square root and division run only for batches with a lane near the cap. The rest of a step
-is one fused drift/wrap/displacement pass, the record refresh and the second half-kick.
+Where the time goes: the pair kernel is about 80 % of a step, the one pass over the particles
+about 15 %, list builds the rest. Particles are stored in the neighbour list's cell order
+(renumbered at every build) and visited in blocks of 16, held as two AVX-512 registers so that
+two independent halves of the long pair-law chain run side by side; the blocks walk their
+neighbour rows together. Rows are stored slot-major and sorted by separation beyond the
+interaction range, blocks are balanced by their number of contacts, a slot where no lane touches
+is skipped and slots that cannot have closed in since the build are not read; every particle sums
+its own forces (no scatter, bitwise the same for any thread count or storage order). Neighbour
+records are transposed in registers; the Lees-Edwards image needs one fold (offset centred into
+[-Lx/2, Lx/2)). The Coulomb cap is first tested on squares, so the square root and division run
+only for a register with a lane near the cap. The kernel is bound by the divider (a square root
+and two divisions per pair, LAMMPS's arithmetic). The rest of a step is one pass: the previous
+step's second half-kick (left pending when no sample is due), the first half-kick, drift,
+displacement check, wrap and the kernel's records.
 """
 
 

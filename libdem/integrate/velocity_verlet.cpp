@@ -39,70 +39,62 @@ struct DriftLanes {
 
 } // namespace
 
-DriftOutcome kickDriftWrap(Particles& p, const KickFactors& k, const LeesEdwardsBox& box,
-                           double* ref_x, double* ref_y, bool pending_half_kick,
-                           simd::ParticleRecord* records) {
+DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
+                           const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
+                           double* ref_y, bool pending_half_kick) {
     using simd::Reg;
     using simd::RegMask;
     constexpr int W = 8; // one register of particles
-    const std::size_t n = p.size();
+    const std::size_t n = forces.size();
     const std::size_t full = n / W * W;
     const double dt = k.dt;
     const double xlo = box.xlo(), xhi = box.xlo() + box.lx();
     const double ylo = box.ylo(), yhi = box.ylo() + box.ly();
-    double* __restrict x = p.x.data();
-    double* __restrict y = p.y.data();
-    double* __restrict vx = p.vx.data();
-    double* __restrict vy = p.vy.data();
-    double* __restrict omega = p.omega.data();
-    const double* __restrict fx = p.fx.data();
-    const double* __restrict fy = p.fy.data();
-    const double* __restrict torque = p.torque.data();
+    const double* __restrict fx = forces.fx.data();
+    const double* __restrict fy = forces.fy.data();
+    const double* __restrict torque = forces.torque.data();
     const double* __restrict kv = k.velocity.data();
     const double* __restrict ks = k.spin.data();
-    const double* __restrict radius = p.radius.data();
-    const double* __restrict mass = p.mass.data();
     constexpr double kLargest = std::numeric_limits<double>::max();
     const auto ld = [](const double* a) {
         Reg v;
         __builtin_memcpy(&v, a, sizeof v);
         return v;
     };
-    const auto st = [](double* a, Reg v) { __builtin_memcpy(a, &v, sizeof v); };
     const RegMask magnitude = RegMask{} + 0x7fffffffffffffffLL;
+    enum Field { X, Y, VX, VY, OMEGA };
 
-    // Branch-free, a register of particles at a time; a wrap moves a particle and its reference
-    // alike, so the displacement is measured before it. The few that left the cell wrap after.
+    // Branch-free, a register of particles at a time (records in, transposed to fields, and back);
+    // a wrap moves a particle and its reference alike, so the displacement is measured before it.
+    // The few that left the cell are wrapped after.
     DriftLanes all;
 #pragma omp parallel
     {
         DriftLanes mine;
 #pragma omp for schedule(static) nowait
         for (std::size_t i = 0; i < full; i += W) {
+            Reg f[8];
+            simd::loadFields(records + i, f);
             const Reg fxi = ld(fx + i), fyi = ld(fy + i), tqi = ld(torque + i);
             const Reg kvi = ld(kv + i), ksi = ld(ks + i);
-            Reg vxi = ld(vx + i), vyi = ld(vy + i), wi = ld(omega + i);
             if (pending_half_kick) {
-                vxi = vxi + kvi * fxi;
-                vyi = vyi + kvi * fyi;
-                wi = wi + ksi * tqi;
+                f[VX] = f[VX] + kvi * fxi;
+                f[VY] = f[VY] + kvi * fyi;
+                f[OMEGA] = f[OMEGA] + ksi * tqi;
             }
-            vxi = vxi + kvi * fxi;
-            vyi = vyi + kvi * fyi;
-            const Reg xi = ld(x + i) + dt * vxi, yi = ld(y + i) + dt * vyi;
-            wi = wi + ksi * tqi;
-            st(vx + i, vxi);
-            st(vy + i, vyi);
-            st(omega + i, wi);
-            st(x + i, xi);
-            st(y + i, yi);
-            const RegMask size = reinterpret_cast<RegMask>(xi + yi + vxi + vyi + wi) & magnitude;
-            mine.non_finite |= ~(reinterpret_cast<Reg>(size) <= kLargest);
-            mine.outside |= (xi < xlo) | (xi >= xhi) | (yi < ylo) | (yi >= yhi);
-            const Reg dx = xi - ld(ref_x + i), dy = yi - ld(ref_y + i);
+            f[VX] = f[VX] + kvi * fxi;
+            f[VY] = f[VY] + kvi * fyi;
+            f[X] = f[X] + dt * f[VX];
+            f[Y] = f[Y] + dt * f[VY];
+            f[OMEGA] = f[OMEGA] + ksi * tqi;
+            simd::storeFields(records + i, f);
+            const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
+            mine.non_finite |=
+                ~(reinterpret_cast<Reg>(reinterpret_cast<RegMask>(sum) & magnitude) <= kLargest);
+            mine.outside |= (f[X] < xlo) | (f[X] >= xhi) | (f[Y] < ylo) | (f[Y] >= yhi);
+            const Reg dx = f[X] - ld(ref_x + i), dy = f[Y] - ld(ref_y + i);
             const Reg d2 = dx * dx + dy * dy;
             mine.max_sq = mine.max_sq < d2 ? d2 : mine.max_sq;
-            simd::storeRecords(records + i, xi, yi, vxi, vyi, wi, ld(radius + i), ld(mass + i));
         }
 #pragma omp critical
         all.merge(mine);
@@ -115,31 +107,31 @@ DriftOutcome kickDriftWrap(Particles& p, const KickFactors& k, const LeesEdwards
         max_sq = std::max(max_sq, all.max_sq[l]);
     }
     for (std::size_t i = full; i < n; ++i) { // the last partial register, one by one
+        simd::ParticleRecord& r = records[i];
         if (pending_half_kick) {
-            vx[i] += kv[i] * fx[i];
-            vy[i] += kv[i] * fy[i];
-            omega[i] += ks[i] * torque[i];
+            r.vx += kv[i] * fx[i];
+            r.vy += kv[i] * fy[i];
+            r.omega += ks[i] * torque[i];
         }
-        vx[i] += kv[i] * fx[i];
-        vy[i] += kv[i] * fy[i];
-        x[i] += dt * vx[i];
-        y[i] += dt * vy[i];
-        omega[i] += ks[i] * torque[i];
-        non_finite = non_finite || !(std::fabs(x[i] + y[i] + vx[i] + vy[i] + omega[i]) <= kLargest);
-        outside = outside || x[i] < xlo || x[i] >= xhi || y[i] < ylo || y[i] >= yhi;
-        const double dx = x[i] - ref_x[i], dy = y[i] - ref_y[i];
+        r.vx += kv[i] * fx[i];
+        r.vy += kv[i] * fy[i];
+        r.x += dt * r.vx;
+        r.y += dt * r.vy;
+        r.omega += ks[i] * torque[i];
+        non_finite = non_finite || !(std::fabs(r.x + r.y + r.vx + r.vy + r.omega) <= kLargest);
+        outside = outside || r.x < xlo || r.x >= xhi || r.y < ylo || r.y >= yhi;
+        const double dx = r.x - ref_x[i], dy = r.y - ref_y[i];
         max_sq = std::max(max_sq, dx * dx + dy * dy);
-        records[i] = {x[i], y[i], vx[i], vy[i], omega[i], radius[i], mass[i], 0.0};
     }
     const bool finite = !non_finite;
     if (outside && finite) {
 #pragma omp parallel for schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
-            if (x[i] >= xlo && x[i] < xhi && y[i] >= ylo && y[i] < yhi) continue;
-            const LeesEdwardsBox::Shift s = box.wrap(x[i], y[i], vx[i]);
+            simd::ParticleRecord& r = records[i];
+            if (r.x >= xlo && r.x < xhi && r.y >= ylo && r.y < yhi) continue;
+            const LeesEdwardsBox::Shift s = box.wrap(r.x, r.y, r.vx);
             ref_x[i] += s.dx;
             ref_y[i] += s.dy;
-            records[i] = {x[i], y[i], vx[i], vy[i], omega[i], radius[i], mass[i], 0.0};
         }
     }
     return {finite, max_sq};

@@ -25,15 +25,16 @@ struct DriftOutcome {
     double max_displacement_sq = 0.0; ///< largest |x - reference|^2
 };
 
-/// The start of a step, in one pass over the particles: the previous step's second half-kick when
-/// it was left pending (`pending_half_kick`), the first half-kick and drift, the largest squared
-/// displacement from the references `ref_x`, `ref_y`, the periodic wrap into `box` (moving each
-/// wrapped particle's reference with it), and the pair kernel's records: records[i] for particle
-/// i, so the particles must be stored in the list's kernel order. The two half-kicks stay two
-/// roundings, as in LAMMPS. Nothing is wrapped when a value is not finite (the caller reports).
-DriftOutcome kickDriftWrap(Particles& p, const KickFactors& k, const LeesEdwardsBox& box,
-                           double* ref_x, double* ref_y, bool pending_half_kick,
-                           simd::ParticleRecord* records);
+/// The start of a step, in one pass over the pair kernel's records (which carry the dynamic state
+/// between samples: x, y, vx, vy, omega of particle i in records[i], its radius and mass beside):
+/// the previous step's second half-kick when it was left pending (`pending_half_kick`), the first
+/// half-kick and drift with the forces in `forces` (fx, fy, torque), the largest squared
+/// displacement from the references `ref_x`, `ref_y`, and the periodic wrap into `box` (moving
+/// each wrapped particle's reference with it). The two half-kicks stay two roundings, as in
+/// LAMMPS. Nothing is wrapped when a value is not finite (the caller reports the particle).
+DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
+                           const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
+                           double* ref_y, bool pending_half_kick);
 /// Second half-kick, with the forces of the new positions.
 void kick(Particles& p, const KickFactors& k);
 

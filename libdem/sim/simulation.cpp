@@ -87,6 +87,7 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
 }
 
 void Simulation::rebuildList() {
+    syncParticles();
     list_.build(particles_, box_);
     adoptKernelOrder();
 }
@@ -115,17 +116,35 @@ void Simulation::adoptKernelOrder() {
     gatherRecords(particles_, list_, records_);
 }
 
-void Simulation::completeHalfKick() {
-    if (!half_kick_pending_) return;
-    kick(particles_, kick_factors_);
-    half_kick_pending_ = false;
+void Simulation::syncParticles() {
+    if (soa_current_) return;
+    Particles& p = particles_;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const simd::ParticleRecord& r = records_[i];
+        p.x[i] = r.x;
+        p.y[i] = r.y;
+        p.vx[i] = r.vx;
+        p.vy[i] = r.vy;
+        p.omega[i] = r.omega;
+    }
+    soa_current_ = true;
 }
 
 const Particles& Simulation::particles() const {
     if (by_id_view_stale_ && !by_id_view_changed_) {
         gather(particles_, by_id_, by_id_view_);
+        Particles& v = by_id_view_;
+        if (!soa_current_) // the records hold the dynamic state
+            for (std::size_t m = 0; m < by_id_.size(); ++m) {
+                const simd::ParticleRecord& r = records_[by_id_[m]];
+                v.x[m] = r.x;
+                v.y[m] = r.y;
+                v.vx[m] = r.vx;
+                v.vy[m] = r.vy;
+                v.omega[m] = r.omega;
+            }
         if (half_kick_pending_) { // the owed half-kick, as kick() would apply it
-            Particles& v = by_id_view_;
             for (std::size_t m = 0; m < by_id_.size(); ++m) {
                 const std::uint32_t i = by_id_[m];
                 v.vx[m] += kick_factors_.velocity[i] * v.fx[m];
@@ -147,8 +166,10 @@ Particles& Simulation::particles() {
 void Simulation::absorbChanges() {
     if (!by_id_view_changed_) return;
     scatter(by_id_view_, by_id_, particles_);
+    soa_current_ = true;
     half_kick_pending_ = false; // the view held the kicked velocities
     kick_factors_ = kickFactors(particles_, box_.dt());
+    gatherRecords(particles_, list_, records_);
     by_id_view_changed_ = false;
     by_id_view_stale_ = false;
 }
@@ -163,6 +184,7 @@ std::vector<double> Simulation::particlePressure() const {
 
 void Simulation::restoreNeighborList(const NeighborList::BuildRecord& record) {
     absorbChanges();
+    syncParticles();
     NeighborList::BuildRecord internal = record;
     for (std::size_t m = 0; m < by_id_.size() && m < record.x.size(); ++m) {
         const std::size_t k = by_id_[m];
@@ -213,20 +235,24 @@ void Simulation::evaluate(bool sample, bool update_history) {
                          update_history);
     if (settings_.drag > 0.0) {
         Particles& p = particles_;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            p.fx[i] -= settings_.drag * p.vx[i];
-            p.fy[i] -= settings_.drag * p.vy[i];
+        for (std::size_t i = 0; i < p.size(); ++i) { // the velocities the kernel saw
+            p.fx[i] -= settings_.drag * records_[i].vx;
+            p.fy[i] -= settings_.drag * records_[i].vy;
         }
     }
 }
 
 void Simulation::setup(bool sample) {
     absorbChanges();
-    completeHalfKick();
+    syncParticles();
+    if (half_kick_pending_) {
+        kick(particles_, kick_factors_);
+        half_kick_pending_ = false;
+    }
     if (list_.needsRebuild(particles_, box_))
         rebuildList();
     else
-        gatherRecords(particles_, list_, records_); // the state may have been changed
+        gatherRecords(particles_, list_, records_);
     evaluate(sample, false);
     stateChanged();
     if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
@@ -237,14 +263,20 @@ void Simulation::step(bool sample) {
     stateChanged();
     box_.setStep(box_.step() + 1);
     const DriftOutcome drift =
-        kickDriftWrap(particles_, kick_factors_, box_, list_.referenceX(), list_.referenceY(),
-                      half_kick_pending_, records_.data());
+        kickDriftWrap(records_.data(), particles_, kick_factors_, box_, list_.referenceX(),
+                      list_.referenceY(), half_kick_pending_);
     half_kick_pending_ = false;
-    if (!drift.finite) checkFinite();
+    soa_current_ = false;
+    if (!drift.finite) {
+        syncParticles();
+        checkFinite();
+    }
     if (list_.advance(drift.max_displacement_sq, box_)) rebuildList();
     evaluate(sample, true);
     if (sample) {
+        syncParticles();
         kick(particles_, kick_factors_);
+        gatherRecords(particles_, list_, records_); // the kicked velocities
         observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
         checkOverlap();
     } else {

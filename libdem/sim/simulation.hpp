@@ -96,8 +96,8 @@ private:
     /// Renumber the storage (and everything stored by particle) to the list's kernel order, and
     /// gather the kernel's records.
     void adoptKernelOrder();
-    /// The second half-kick of the last step, when it was deferred to the next drift pass.
-    void completeHalfKick();
+    /// Copy the dynamic state (x, y, vx, vy, omega) from the records into particles_.
+    void syncParticles();
 
     Particles particles_; ///< in the internal order: the list's kernel order, renewed per build
     std::vector<std::uint32_t> by_id_; ///< by_id_[m]: internal index of the m-th particle by id
@@ -109,11 +109,14 @@ private:
     SimulationSettings settings_;
     NeighborList list_;
     KickFactors kick_factors_;
-    /// The pair kernel's copy of the particles, index for index; written by the drift pass.
+    /// The pair kernel's copy of the particles, index for index. Between samples the drift pass
+    /// advances the records alone, and they hold the dynamic state (x, y, vx, vy, omega):
+    /// particles_ has it too only while soa_current_ (syncParticles() brings it over).
     std::vector<simd::ParticleRecord> records_;
+    bool soa_current_ = true;
     /// The last step's second half-kick is owed: the next step's drift pass applies it (one pass
-    /// over the particles instead of two), or completeHalfKick() before the state is looked at.
-    /// particles() hands out the state with it applied.
+    /// over the particles instead of two), or set-up and sampled steps before they look at the
+    /// state. particles() hands out the state with it applied.
     bool half_kick_pending_ = false;
     ParticleVirials virials_;
     FlowProfile profile_;

@@ -184,10 +184,15 @@ struct RecordRegs {
     return {f[0], f[1], f[2], f[3], f[4], f[5], f[6]};
 }
 
-/// The records of 8 consecutive particles from their fields (the last field is zero).
-[[gnu::always_inline]] inline void storeRecords(ParticleRecord* rec, Reg x, Reg y, Reg vx, Reg vy,
-                                                Reg omega, Reg radius, Reg mass) {
-    const Reg fields[8] = {x, y, vx, vy, omega, radius, mass, Reg{}};
+/// The 8 fields of 8 consecutive records, one field per register (x, y, vx, vy, omega, radius,
+/// mass, unused), and back.
+[[gnu::always_inline]] inline void loadFields(const ParticleRecord* rec, Reg (&fields)[8]) {
+    Reg rows[8];
+    for (int k = 0; k < 8; ++k)
+        __builtin_memcpy(&rows[k], &rec[k].x, sizeof(Reg));
+    transpose8(rows, fields);
+}
+[[gnu::always_inline]] inline void storeFields(ParticleRecord* rec, const Reg (&fields)[8]) {
     Reg rows[8];
     transpose8(fields, rows);
     for (int k = 0; k < 8; ++k)
