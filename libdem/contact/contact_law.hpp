@@ -50,13 +50,15 @@ struct NoDamping {
 };
 
 /// Eq. (fd): F_d = -eta_n v_n on contacts, eta_n = m_red gamma_n, v_n = (v_i - v_j) . n_ij.
-/// Returned as -F_d / r, with vnnr = (v_i - v_j) . r_ij.
+/// Returned as -F_d / r, with vnnr = (v_i - v_j) . r_ij. eta_n depends on the pair alone and is
+/// computed once per list build (etaN), with LAMMPS's operations: (meff gamman) vnnr rsqinv.
 struct ViscousNormalDamping {
     static constexpr bool enabled = true;
     double gamma_n;
-    VecD dampOverR(VecD m_red, VecD vnnr, VecD rsqinv) const {
-        return m_red * gamma_n * vnnr * rsqinv;
+    static double etaN(double m_i, double m_j, double gamma_n) {
+        return m_i * m_j / (m_i + m_j) * gamma_n;
     }
+    VecD dampOverR(VecD eta_n, VecD vnnr, VecD rsqinv) const { return eta_n * vnnr * rsqinv; }
 };
 
 /// No tangential force.
@@ -76,11 +78,20 @@ struct CoulombFriction {
     double mu;
     double dt;
 
-    /// LAMMPS's truncation of slipping contacts to the Coulomb cap, for one register of lanes.
-    [[gnu::always_inline]] static void truncate(simd::RegMask near, simd::Reg fs_sq, simd::Reg fn,
-                                                simd::RegMask spring_nonzero, simd::Reg& sx,
-                                                simd::Reg& sy, simd::Reg& fs1, simd::Reg& fs2) {
+    double minus_kt() const { return -kt; }
+    double near_cap_factor() const { return (1.0 - 1e-9) * mu * mu; }
+
+    /// LAMMPS's truncation of slipping contacts to the Coulomb cap, for one register of lanes:
+    /// fn = mu |F_n| from t = F_n / r * r; a spring that was zero before its rotation (LAMMPS's
+    /// shrmag == 0, tested on the squares of sx0, sy0) gives no force.
+    [[gnu::always_inline]] void truncate(simd::RegMask near, simd::Reg fs_sq, simd::Reg t,
+                                         simd::Reg sx0, simd::Reg sy0, simd::Reg& sx, simd::Reg& sy,
+                                         simd::Reg& fs1, simd::Reg& fs2) const {
         if (!simd::any(near)) return;
+        const simd::RegMask magnitude = simd::RegMask{} + 0x7fffffffffffffffLL;
+        const simd::Reg fn =
+            mu * reinterpret_cast<simd::Reg>(reinterpret_cast<simd::RegMask>(t) & magnitude);
+        const simd::RegMask spring_nonzero = (sx0 * sx0 + sy0 * sy0) != 0.0;
         const simd::Reg fs = simd::sqrt(fs_sq);
         const simd::RegMask slipping = fs > fn;
         const simd::Reg scale = fn / (slipping ? fs : simd::Reg{} + 1.0);
@@ -101,25 +112,25 @@ struct CoulombFriction {
             sx += vt1 * dt;
             sy += vt2 * dt;
         }
-        // LAMMPS tests |s| != 0; |s|^2 != 0 is the same test without a square root.
-        const Mask spring_nonzero = (sx * sx + sy * sy) != 0.0;
+        const VecD sx0 = sx, sy0 = sy; // before the rotation: LAMMPS's shrmag
         const VecD rsht = (sx * dx + sy * dy) * rsqinv;
         if constexpr (UpdateHistory) {
             sx -= rsht * dx;
             sy -= rsht * dy;
         }
-        fs1 = -(kt * sx);
-        fs2 = -(kt * sy);
+        // -(kt s) and (-kt) s are the same bits: rounding to nearest is symmetric in sign.
+        fs1 = minus_kt() * sx;
+        fs2 = minus_kt() * sy;
         const VecD fs_sq = fs1 * fs1 + fs2 * fs2;
-        const VecD fn = mu * simd::abs(normal_force_over_r * r);
+        const VecD t = normal_force_over_r * r;
         // The Coulomb test |f_s| > f_n needs a square root and the truncation a division; most
         // batches have no lane near the cap, and a margin of 1e-9 on the squares (far above
-        // their rounding) proves it without either. Lanes near the cap take LAMMPS's exact test.
-        const Mask near = fs_sq > (1.0 - 1e-9) * (fn * fn);
+        // their rounding: fs_sq > (1 - 1e-9) mu^2 t^2) proves it without either. Lanes near the
+        // cap take LAMMPS's exact test, a register of lanes at a time.
+        const Mask near = fs_sq > near_cap_factor() * (t * t);
         if (!simd::any(near)) return;
-        // Each register of lanes takes the exact test only where one of its own lanes is near.
-        truncate(near.lo, fs_sq.lo, fn.lo, spring_nonzero.lo, sx.lo, sy.lo, fs1.lo, fs2.lo);
-        truncate(near.hi, fs_sq.hi, fn.hi, spring_nonzero.hi, sx.hi, sy.hi, fs1.hi, fs2.hi);
+        truncate(near.lo, fs_sq.lo, t.lo, sx0.lo, sy0.lo, sx.lo, sy.lo, fs1.lo, fs2.lo);
+        truncate(near.hi, fs_sq.hi, t.hi, sx0.hi, sy0.hi, sx.hi, sy.hi, fs1.hi, fs2.hi);
     }
 };
 

@@ -31,15 +31,15 @@ template <class Friction> Friction makeFriction(const ContactParameters& c, doub
 }
 
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample, bool Update>
-void runKernel(const ForceField& ff, const simd::ParticleRecord* rec, const double* reduced_mass,
+void runKernel(const ForceField& ff, const simd::ParticleRecord* rec, const double* eta_n,
                Particles& p, const LeesEdwardsBox& box, NeighborList& list,
                ParticleVirials* sample) {
     const ContactParameters& c = ff.parameters();
     const ContactLaw<Cohesion, Damping, Friction> law{
         LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c), makeDamping<Damping>(c),
         makeFriction<Friction>(c, ff.dt())};
-    computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(law, rec, reduced_mass,
-                                                                             box, list, p, sample);
+    computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(law, rec, eta_n, box,
+                                                                             list, p, sample);
 }
 
 template <class Cohesion, class Damping, class Friction>
@@ -120,7 +120,8 @@ void gatherRecords(const Particles& p, const NeighborList& list,
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < order.size(); ++k) {
         const std::uint32_t i = order[k];
-        rec[k] = {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.radius[i], p.mass[i], 0.0};
+        rec[k] = {p.x[i],     p.y[i],      p.vx[i],   p.vy[i],
+                  p.omega[i], p.radius[i], p.mass[i], p.radius[i] * p.omega[i]};
     }
 }
 
@@ -133,24 +134,25 @@ void ForceField::compute(const std::vector<simd::ParticleRecord>& records, Parti
                                std::to_string(list.kernelOrder().size()) + " kernel positions");
     if (sample && sample->size() != p.size()) sample->resize(p.size());
     const simd::ParticleRecord* rec = records.data();
-    if (params_.hasDamping() && reduced_mass_build_ != list.buildCount()) {
+    if (params_.hasDamping() && eta_n_build_ != list.buildCount()) {
         // Per list entry, once per build: the kernel then divides only where it must.
-        reduced_mass_.assign(list.tableSize(), 0.0);
+        eta_n_.assign(list.tableSize(), 0.0);
         const std::uint32_t* nbr = list.slotNeighbors();
+        const double gamma_n = params_.gamma_n;
 #pragma omp parallel for schedule(static)
         for (std::size_t b = 0; b < list.blockCount(); ++b)
             for (std::uint32_t s = 0; s < list.blockSlots(b); ++s)
                 for (int l = 0; l < simd::kLanes; ++l) {
                     const std::size_t e = list.blockStart(b) + s * simd::kLanes + l;
-                    const double mi = rec[b * simd::kLanes + l].mass, mj = rec[nbr[e]].mass;
-                    reduced_mass_[e] = mi * mj / (mi + mj);
+                    eta_n_[e] = ViscousNormalDamping::etaN(rec[b * simd::kLanes + l].mass,
+                                                           rec[nbr[e]].mass, gamma_n);
                 }
-        reduced_mass_build_ = list.buildCount();
+        eta_n_build_ = list.buildCount();
     }
     // A box that has never been sheared (offset and rate zero) needs no image terms.
     const bool sheared = box.offset() != 0.0 || box.shearRate() != 0.0;
-    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](
-        *this, rec, reduced_mass_.data(), p, box, list, sample);
+    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](*this, rec, eta_n_.data(), p,
+                                                                      box, list, sample);
 }
 
 std::string ForceField::kernelName() const {

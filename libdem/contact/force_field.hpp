@@ -45,9 +45,9 @@ private:
     ContactParameters params_;
     double dt_;
     Kernel kernels_[2][2][2]; ///< [sheared][sample][update_history]
-    std::vector<double>
-        reduced_mass_; ///< per list entry, for the list of build reduced_mass_build_
-    std::int64_t reduced_mass_build_ = -1;
+    /// eta_n = m_red gamma_n of every list entry, for the list of build eta_n_build_.
+    std::vector<double> eta_n_;
+    std::int64_t eta_n_build_ = -1;
 };
 
 /// The kernel's records of the particles, in the list's kernel order (padding included).

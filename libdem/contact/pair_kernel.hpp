@@ -42,12 +42,12 @@ struct VirialLanes : VirialSums<VecD, VecD> {
 
 /// Forces and torques on every particle from the list, written into p.fx, p.fy, p.torque (by
 /// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()),
-/// `reduced_mass` m_i m_j / (m_i + m_j) of every list entry (read only with damping).
+/// `eta_n` the damping coefficient m_red gamma_n of every list entry (read only with damping).
 /// Sheared: the box has a non-zero offset or shear rate (otherwise the image terms are skipped).
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample,
           bool UpdateHistory>
 void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
-                        const simd::ParticleRecord* rec, const double* reduced_mass,
+                        const simd::ParticleRecord* rec, const double* eta_n,
                         const LeesEdwardsBox& box, NeighborList& list, Particles& p,
                         ParticleVirials* sample) {
     using simd::select;
@@ -126,8 +126,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
             const VecD elastic = law.normal.forceOverR(radsum, r, rinv);
             [[maybe_unused]] VecD damp{};
             if constexpr (Damping::enabled) {
-                const VecD m_red = simd::load(reduced_mass + e);
-                damp = law.damping.dampOverR(m_red, vnnr, rsqinv);
+                damp = law.damping.dampOverR(simd::load(eta_n + e), vnnr, rsqinv);
             }
             const VecD ccel = Damping::enabled ? elastic - damp : elastic;
             VecD fcx = dx * ccel, fcy = dy * ccel;
@@ -137,7 +136,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                 const VecD vn2 = dy * vnnr * rsqinv;
                 const VecD vt1 = vr1 - vn1;
                 const VecD vt2 = vr2 - vn2;
-                const VecD wr3 = (I.radius * I.omega + J.radius * J.omega) * rinv;
+                const VecD wr3 = (I.radius_omega + J.radius_omega) * rinv;
                 const VecD vtr1 = vt1 + dy * wr3;
                 const VecD vtr2 = vt2 - dx * wr3;
                 VecD sx = simd::load(hist_x + e), sy = simd::load(hist_y + e);

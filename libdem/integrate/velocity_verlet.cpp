@@ -62,7 +62,7 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
         return v;
     };
     const RegMask magnitude = RegMask{} + 0x7fffffffffffffffLL;
-    enum Field { X, Y, VX, VY, OMEGA };
+    enum Field { X, Y, VX, VY, OMEGA, RADIUS, MASS, RADIUS_OMEGA };
 
     // Branch-free, a register of particles at a time (records in, transposed to fields, and back);
     // a wrap moves a particle and its reference alike, so the displacement is measured before it.
@@ -87,6 +87,7 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
             f[X] = f[X] + dt * f[VX];
             f[Y] = f[Y] + dt * f[VY];
             f[OMEGA] = f[OMEGA] + ksi * tqi;
+            f[RADIUS_OMEGA] = f[RADIUS] * f[OMEGA];
             simd::storeFields(records + i, f);
             const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
             mine.non_finite |=
@@ -118,6 +119,7 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
         r.x += dt * r.vx;
         r.y += dt * r.vy;
         r.omega += ks[i] * torque[i];
+        r.radius_omega = r.radius * r.omega;
         non_finite = non_finite || !(std::fabs(r.x + r.y + r.vx + r.vy + r.omega) <= kLargest);
         outside = outside || r.x < xlo || r.x >= xhi || r.y < ylo || r.y >= yhi;
         const double dx = r.x - ref_x[i], dy = r.y - ref_y[i];

@@ -131,13 +131,14 @@ struct VecD {
 /// What the pair kernel reads of a particle, in one 64-byte record: a block's particles and each
 /// neighbour slot are loaded as kLanes records and transposed in registers (no gathers).
 struct alignas(64) ParticleRecord {
-    double x, y, vx, vy, omega, radius, mass, unused;
+    double x, y, vx, vy, omega, radius, mass;
+    double radius_omega; ///< radius * omega (LAMMPS's product), kept by whoever writes omega
 };
 static_assert(sizeof(ParticleRecord) == sizeof(Reg));
 
 /// Records of kLanes particles, transposed: one field per vector.
 struct RecordLanes {
-    VecD x, y, vx, vy, omega, radius, mass;
+    VecD x, y, vx, vy, radius, radius_omega;
 };
 
 /// An 8 x 8 transpose in registers: out[c][r] = in[r][c] (three rounds of two-source shuffles,
@@ -172,7 +173,7 @@ struct RecordLanes {
 
 /// Records rec[idx[0]], ..., rec[idx[7]], one field per register.
 struct RecordRegs {
-    Reg x, y, vx, vy, omega, radius, mass;
+    Reg x, y, vx, vy, radius, radius_omega;
 };
 [[gnu::always_inline]] inline RecordRegs loadTransposedHalf(const ParticleRecord* rec,
                                                             const std::uint32_t* idx) {
@@ -181,11 +182,11 @@ struct RecordRegs {
         __builtin_memcpy(&rows[k], &rec[idx[k]].x, sizeof(Reg));
     Reg f[8];
     transpose8(rows, f);
-    return {f[0], f[1], f[2], f[3], f[4], f[5], f[6]};
+    return {f[0], f[1], f[2], f[3], f[5], f[7]};
 }
 
 /// The 8 fields of 8 consecutive records, one field per register (x, y, vx, vy, omega, radius,
-/// mass, unused), and back.
+/// mass, radius_omega), and back.
 [[gnu::always_inline]] inline void loadFields(const ParticleRecord* rec, Reg (&fields)[8]) {
     Reg rows[8];
     for (int k = 0; k < 8; ++k)
@@ -204,8 +205,8 @@ struct RecordRegs {
                                                          const std::uint32_t* idx) {
     static_assert(kLanes == 16, "two halves of 8 records");
     const RecordRegs a = loadTransposedHalf(rec, idx), b = loadTransposedHalf(rec, idx + 8);
-    return {{a.x, b.x},         {a.y, b.y},           {a.vx, b.vx},    {a.vy, b.vy},
-            {a.omega, b.omega}, {a.radius, b.radius}, {a.mass, b.mass}};
+    return {{a.x, b.x},   {a.y, b.y},           {a.vx, b.vx},
+            {a.vy, b.vy}, {a.radius, b.radius}, {a.radius_omega, b.radius_omega}};
 }
 
 } // namespace dem::simd
