@@ -80,17 +80,22 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
             // LeesEdwardsBox::separation, lane by lane.
             VecD dy = I.y - J.y;
             VecD dx = I.x - J.x;
+            // Only the blocks along the boundaries have pairs across them: elsewhere the branches
+            // are predicted and the images cost nothing.
             const Mask up = dy > half_ly;
             const Mask down = dy < -half_ly;
-            dy = select(up, dy - ly, select(down, dy + ly, dy));
+            const bool crosses_y = simd::any(up | down);
             [[maybe_unused]] VecD image_vx{};
-            if constexpr (Sheared) {
-                dx = select(up, dx - offset, select(down, dx + offset, dx));
-                image_vx = select(up, simd::broadcast(image_speed),
-                                  zeroUnless(down, simd::broadcast(-image_speed)));
+            if (crosses_y) {
+                dy = select(up, dy - ly, select(down, dy + ly, dy));
+                if constexpr (Sheared) {
+                    dx = select(up, dx - offset, select(down, dx + offset, dx));
+                    image_vx = select(up, simd::broadcast(image_speed),
+                                      zeroUnless(down, simd::broadcast(-image_speed)));
+                }
             }
             const Mask right = dx > half_lx, left = dx < -half_lx; // at most one fold
-            dx = select(right, dx - lx, select(left, dx + lx, dx));
+            if (simd::any(right | left)) dx = select(right, dx - lx, select(left, dx + lx, dx));
 
             const VecD rsq = dx * dx + dy * dy;
             const VecD radsum = I.radius + J.radius;
@@ -120,7 +125,8 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
             // Overlapping pairs: elastic repulsion, normal damping, friction. The image's extra
             // vx is subtracted last so that the (j, i) evaluation is the exact negation.
             VecD vr1 = I.vx - J.vx;
-            if constexpr (Sheared) vr1 = vr1 - image_vx;
+            if constexpr (Sheared)
+                if (crosses_y) vr1 = vr1 - image_vx; // v - 0 is v, -0 included
             const VecD vr2 = I.vy - J.vy;
             const VecD vnnr = vr1 * dx + vr2 * dy;
             const VecD elastic = law.normal.forceOverR(radsum, r, rinv);
