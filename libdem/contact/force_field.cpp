@@ -120,8 +120,15 @@ void gatherRecords(const Particles& p, const NeighborList& list,
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < order.size(); ++k) {
         const std::uint32_t i = order[k];
-        rec[k] = {p.x[i],     p.y[i],      p.vx[i],   p.vy[i],
-                  p.omega[i], p.radius[i], p.mass[i], p.radius[i] * p.omega[i]};
+        simd::ParticleRecord& r = rec[k];
+        r.x = p.x[i];
+        r.y = p.y[i];
+        r.omega = p.omega[i];
+        r.vy = p.vy[i];
+        r.vx = p.vx[i];
+        r.radius = p.radius[i];
+        r.mass = p.mass[i];
+        r.radius_omega = p.radius[i] * p.omega[i];
     }
 }
 

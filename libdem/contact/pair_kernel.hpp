@@ -74,8 +74,9 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
         [[maybe_unused]] VirialLanes acc;
 
         const std::uint32_t slots = list.reachableSlots(b);
+        const std::size_t first = list.blockStart(b); // once: the stores below may alias the list
         for (std::uint32_t s = 0; s < slots; ++s) {
-            const std::size_t e = list.blockStart(b) + std::size_t{s} * W;
+            const std::size_t e = first + std::size_t{s} * W;
             const simd::RecordLanes J = simd::loadTransposed(rec, nbr + e);
             // LeesEdwardsBox::separation, lane by lane.
             VecD dy = I.y - J.y;

@@ -62,7 +62,7 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
         return v;
     };
     const RegMask magnitude = RegMask{} + 0x7fffffffffffffffLL;
-    enum Field { X, Y, VX, VY, OMEGA, RADIUS, MASS, RADIUS_OMEGA };
+    enum Field { X, Y, OMEGA, VY, VX, RADIUS, MASS, RADIUS_OMEGA }; // ParticleRecord's order
 
     // Branch-free, a register of particles at a time (records in, transposed to fields, and back);
     // a wrap moves a particle and its reference alike, so the displacement is measured before it.

@@ -131,7 +131,9 @@ struct VecD {
 /// What the pair kernel reads of a particle, in one 64-byte record: a block's particles and each
 /// neighbour slot are loaded as kLanes records and transposed in registers (no gathers).
 struct alignas(64) ParticleRecord {
-    double x, y, vx, vy, omega, radius, mass;
+    // The order matters: the fields the kernel does not read (omega, mass) are the pair the
+    // transpose's last round takes together, so two of its shuffles are never needed.
+    double x, y, omega, vy, vx, radius, mass;
     double radius_omega; ///< radius * omega (LAMMPS's product), kept by whoever writes omega
 };
 static_assert(sizeof(ParticleRecord) == sizeof(Reg));
@@ -182,11 +184,11 @@ struct RecordRegs {
         __builtin_memcpy(&rows[k], &rec[idx[k]].x, sizeof(Reg));
     Reg f[8];
     transpose8(rows, f);
-    return {f[0], f[1], f[2], f[3], f[5], f[7]};
+    return {f[0], f[1], f[4], f[3], f[5], f[7]}; // x, y, vx, vy, radius, radius_omega
 }
 
-/// The 8 fields of 8 consecutive records, one field per register (x, y, vx, vy, omega, radius,
-/// mass, radius_omega), and back.
+/// The 8 fields of 8 consecutive records, one field per register (in ParticleRecord's order:
+/// x, y, omega, vy, vx, radius, mass, radius_omega), and back.
 [[gnu::always_inline]] inline void loadFields(const ParticleRecord* rec, Reg (&fields)[8]) {
     Reg rows[8];
     for (int k = 0; k < 8; ++k)
