@@ -113,13 +113,15 @@ public:
                 last_checkpoint_strain = sim_.box().strain();
             }
         }
+        report_.shear_wall_seconds += secondsSince(start);
+        const auto end_of_loop = Clock::now();
         if (report_.stop == StopReason::Done) {
             checkpoint();
             event("stopped", "{\"reason\": \"done\"}");
             writer_.commit(false);
         }
+        report_.final_output_seconds += secondsSince(end_of_loop);
         report_.steps_done = sim_.stepCount();
-        report_.shear_wall_seconds += secondsSince(start);
         report_.neighbor_builds = sim_.neighborList().buildCount();
         report_.last = sim_.observables();
     }

@@ -38,9 +38,12 @@ struct RunReport {
     std::int64_t steps_run = 0;  ///< steps this invocation integrated
     std::int64_t relaxation_steps = 0;
     double relaxed_kinetic_energy = 0.0;
-    double wall_seconds = 0.0;       ///< whole invocation
-    /// The shear steps with their samples, frames and checkpoints (as LAMMPS's "Loop time").
+    double wall_seconds = 0.0; ///< whole invocation
+    /// The shear steps with their samples, frames and periodic checkpoints (as LAMMPS's "Loop
+    /// time", which leaves out what follows a run, such as a write_restart).
     double shear_wall_seconds = 0.0;
+    /// After them: the final checkpoint, the "stopped" event and the commit.
+    double final_output_seconds = 0.0;
     /// Before them: set-up forces, the step-0 frame and checkpoint (LAMMPS's "Setup").
     double setup_wall_seconds = 0.0;
     std::int64_t neighbor_builds = 0;

@@ -225,8 +225,8 @@ int main(int argc, char** argv) {
                         r.shear_wall_seconds > 0 ? steps / r.shear_wall_seconds : 0.0);
             if (n > 0 && r.shear_wall_seconds > 0)
                 std::printf(", %.3g particle-steps/s", steps * n / r.shear_wall_seconds);
-            std::printf("); set-up %.2f s; whole run %.2f s\n", r.setup_wall_seconds,
-                        r.wall_seconds);
+            std::printf("); set-up %.2f s; final checkpoint %.2f s; whole run %.2f s\n",
+                        r.setup_wall_seconds, r.final_output_seconds, r.wall_seconds);
         }
         const bool any = std::any_of(r.window.begin(), r.window.end(),
                                      [](const auto& a) { return a.samples > 0; });
