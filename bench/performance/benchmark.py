@@ -104,8 +104,9 @@ is skipped and slots that cannot have closed in since the build are not read; ev
 its own forces (no scatter, bitwise the same for any thread count or storage order). Neighbour
 records are transposed in registers; the Lees-Edwards image needs one fold (offset centred into
 [-Lx/2, Lx/2)). The Coulomb cap is first tested on squares, so the square root and division run
-only for a register with a lane near the cap. The kernel is bound by the divider (a square root
-and two divisions per pair, LAMMPS's arithmetic). The rest of a step is one pass: the previous
+only for a register with a lane near the cap. The kernel is bound by the throughput of the vector
+pipes (about 140 operations per register of 8 pairs, LAMMPS's arithmetic without FMA; the square
+root and two divisions per pair take about a quarter of it). The rest of a step is one pass: the previous
 step's second half-kick (left pending when no sample is due), the first half-kick, drift,
 displacement check, wrap and the kernel's records.
 """
@@ -286,8 +287,9 @@ run). Machine: {machine}; LAMMPS: {lmp_version}, Debian package, MPI ranks for L
 dem-sim: OpenMP threads, Release build, `-march=native`. N = {n}, {steps} steps per run, median of
 {reps} interleaved repetitions, from one relaxed configuration per packing fraction (KE/N < 1e-6)
 run from the same LAMMPS data file by both codes. Particle-steps per second (ps/s); "loop" excludes
-start-up as LAMMPS's Loop time does, "process" is the whole command. These machines are noisy:
-compare within a row.
+start-up as LAMMPS's Loop time does (dem-sim's includes the samples and the frame of the last step,
+not the final checkpoint written after the run, as LAMMPS's leaves out a write_restart), "process"
+is the whole command. These machines are noisy: compare within a row.
 
 | phi | rate | a | threads | LAMMPS loop ps/s | dem-sim loop ps/s | ratio (loop) | LAMMPS process ps/s | dem-sim process ps/s | ratio (process) |
 |---|---|---|---|---|---|---|---|---|---|

@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
             const double steps = static_cast<double>(r.steps_run);
             const double n = static_cast<double>(
                 params.from_lammps.empty() && restart_file.empty() ? params.n : 0);
-            std::printf("shear: %lld steps, strain %.6g, %lld list builds, %.2f s (%.3g steps/s",
+            std::printf("shear: %lld steps, strain %.6g, %lld list builds, %.3f s (%.3g steps/s",
                         static_cast<long long>(r.steps_done), r.last.strain,
                         static_cast<long long>(r.neighbor_builds), r.shear_wall_seconds,
                         r.shear_wall_seconds > 0 ? steps / r.shear_wall_seconds : 0.0);
