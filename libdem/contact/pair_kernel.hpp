@@ -158,13 +158,15 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
             }
             VecD pair_fx = zeroUnless(contact, fcx), pair_fy = zeroUnless(contact, fcy);
             [[maybe_unused]] VecD shell_fx{}, shell_fy{};
-            if constexpr (Cohesion::enabled) {
-                const VecD shell_ccel = law.cohesion.shellForce(radsum, r) * rinv;
-                shell_fx = zeroUnless(shell, dx * shell_ccel);
-                shell_fy = zeroUnless(shell, dy * shell_ccel);
-                pair_fx = select(shell, shell_fx, pair_fx);
-                pair_fy = select(shell, shell_fy, pair_fy);
-            }
+            // The shell (d_ij <= r < l_c) is narrow: most slots have no lane in it.
+            if constexpr (Cohesion::enabled)
+                if (simd::any(shell)) {
+                    const VecD shell_ccel = law.cohesion.shellForce(radsum, r) * rinv;
+                    shell_fx = zeroUnless(shell, dx * shell_ccel);
+                    shell_fy = zeroUnless(shell, dy * shell_ccel);
+                    pair_fx = select(shell, shell_fx, pair_fx);
+                    pair_fy = select(shell, shell_fy, pair_fy);
+                }
             fx += pair_fx;
             fy += pair_fy;
 
