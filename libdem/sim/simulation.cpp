@@ -54,6 +54,15 @@ void copyParticle(const Particles& src, std::size_t from, Particles& dst, std::s
     dst.torque[to] = src.torque[from];
 }
 
+/// The dynamic state a kernel record carries, into particle i.
+void takeDynamicState(const simd::ParticleRecord& r, Particles& p, std::size_t i) {
+    p.x[i] = r.x;
+    p.y[i] = r.y;
+    p.vx[i] = r.vx;
+    p.vy[i] = r.vy;
+    p.omega[i] = r.omega;
+}
+
 /// dst[m] = src[index[m]].
 void gather(const Particles& src, const std::vector<std::uint32_t>& index, Particles& dst) {
     dst.resize(index.size());
@@ -120,14 +129,8 @@ void Simulation::syncParticles() {
     if (soa_current_) return;
     Particles& p = particles_;
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const simd::ParticleRecord& r = records_[i];
-        p.x[i] = r.x;
-        p.y[i] = r.y;
-        p.vx[i] = r.vx;
-        p.vy[i] = r.vy;
-        p.omega[i] = r.omega;
-    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+        takeDynamicState(records_[i], p, i);
     soa_current_ = true;
 }
 
@@ -136,14 +139,8 @@ const Particles& Simulation::particles() const {
         gather(particles_, by_id_, by_id_view_);
         Particles& v = by_id_view_;
         if (!soa_current_) // the records hold the dynamic state
-            for (std::size_t m = 0; m < by_id_.size(); ++m) {
-                const simd::ParticleRecord& r = records_[by_id_[m]];
-                v.x[m] = r.x;
-                v.y[m] = r.y;
-                v.vx[m] = r.vx;
-                v.vy[m] = r.vy;
-                v.omega[m] = r.omega;
-            }
+            for (std::size_t m = 0; m < by_id_.size(); ++m)
+                takeDynamicState(records_[by_id_[m]], v, m);
         if (half_kick_pending_) { // the owed half-kick, as kick() would apply it
             for (std::size_t m = 0; m < by_id_.size(); ++m) {
                 const std::uint32_t i = by_id_[m];
