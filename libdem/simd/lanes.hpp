@@ -1,9 +1,10 @@
 #pragma once
 // Fixed-width lanes of doubles for the pair kernel: one lane per particle of a block, so a block of
-// kLanes particles advances through its neighbour slots together. Written with GCC vector
-// extensions, which lower to one AVX-512 register where the build host has it and to pairs or
-// quadruples of AVX/SSE2 registers elsewhere (the portable build). Every operation is a correctly
-// rounded IEEE operation applied lane by lane, so results do not depend on the vector width.
+// kLanes particles advances through its neighbour slots together. A block's lanes are two
+// registers of 8 doubles (GCC vector extensions), which lower to one AVX-512 register each where
+// the build host has it and to pairs or quadruples of AVX/SSE2 registers elsewhere (the portable
+// build). Every operation is a correctly rounded IEEE operation applied lane by lane, so results
+// do not depend on the vector width.
 #include <cstdint>
 
 #if defined(__AVX512F__)
