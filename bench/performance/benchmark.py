@@ -16,7 +16,6 @@ import argparse
 import os
 import re
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -176,7 +175,7 @@ def main():
                 l, w = demsim(sim, data[phi], rate, steps, threads, a, work)
                 ours_loop.append(l)
                 ours_wall.append(w)
-            ps = lambda t: n * steps / statistics.median(t)
+            ps = lambda t: n * steps / min(t)
             rows.append(dict(phi=phi, rate=rate, a=a, threads=threads, lmp_loop=ps(lmp_loop), ours_loop=ps(ours_loop),
                              lmp_wall=ps(lmp_wall), ours_wall=ps(ours_wall)))
             r = rows[-1]
@@ -201,7 +200,7 @@ def main():
         for _ in range(reps):
             lmp_loop.append(lammps(lammps_data, 1e-4, steps, threads)[0])
             ours_loop.append(demsim(sim, lammps_data, 1e-4, steps, threads, 0.0, work)[0])
-        ps = lambda t: n * steps / statistics.median(t)
+        ps = lambda t: n * steps / min(t)
         lammps_rows.append(dict(threads=threads, lmp_loop=ps(lmp_loop), ours_loop=ps(ours_loop)))
         r = lammps_rows[-1]
         print(f"LAMMPS-prepared, threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, dem-sim {r['ours_loop']:.3g} ps/s, "
@@ -230,17 +229,17 @@ def main():
             binary = extra[1] if extra[:1] == ["binary"] else sim
             options = [] if extra[:1] == ["binary"] else extra
             effects[name].append(demsim(binary, data[0.80], rate, steps, 1, a, work, options)[0])
-    effect_rows = [(name, n * steps / statistics.median(t)) for name, t in effects.items()]
+    effect_rows = [(name, n * steps / min(t)) for name, t in effects.items()]
     for name, ps in effect_rows:
         print(f"{name}: {ps:.3g} ps/s ({ps / effect_rows[0][1]:.2f} x dry)", flush=True)
 
     # Output cost: checkpoints and snapshot frames, per write and at the default cadences.
     out_steps = 4 * steps
-    plain = statistics.median(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work)[0] for _ in range(reps))
+    plain = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work)[0] for _ in range(reps))
     every = out_steps // 8
-    ckpt = statistics.median(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
+    ckpt = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
                                     ["--checkpoint-interval", str(every)])[0] for _ in range(reps))
-    frames = statistics.median(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
+    frames = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
                                       ["--frame-interval", str(every)])[0] for _ in range(reps))
     per_ckpt = max(0.0, ckpt - plain) / 8
     per_frame = max(0.0, frames - plain) / 8
@@ -265,8 +264,8 @@ def main():
         s = max(50, int(2e8 / size / 10)) if not args.quick else 100
         # Marginal cost: (time of 2s steps - time of s steps) / s, which leaves out what a run pays
         # once whatever its length (the last frame and checkpoint, first-touch of memory).
-        loop_s = statistics.median(demsim(sim, path, 1e-4, s, 1, 0.0, work)[0] for _ in range(reps))
-        loop_2s = statistics.median(demsim(sim, path, 1e-4, 2 * s, 1, 0.0, work)[0] for _ in range(reps))
+        loop_s = min(demsim(sim, path, 1e-4, s, 1, 0.0, work)[0] for _ in range(reps))
+        loop_2s = min(demsim(sim, path, 1e-4, 2 * s, 1, 0.0, work)[0] for _ in range(reps))
         loop = max(loop_2s - loop_s, 1e-9)
         out_file = os.path.join(work, "bench-run.h5")
         os.remove(out_file)
@@ -284,8 +283,8 @@ def main():
 
 Regenerate this page with `bench/performance/run.sh build` (about 5 minutes; `--quick` for a smoke
 run). Machine: {machine}; LAMMPS: {lmp_version}, Debian package, MPI ranks for LAMMPS threads;
-dem-sim: OpenMP threads, Release build, `-march=native`. N = {n}, {steps} steps per run, median of
-{reps} interleaved repetitions, from one relaxed configuration per packing fraction (KE/N < 1e-6)
+dem-sim: OpenMP threads, Release build, `-march=native`. N = {n}, {steps} steps per run, the best of
+{reps} interleaved repetitions (on a shared machine noise only ever adds time; both codes alike), from one relaxed configuration per packing fraction (KE/N < 1e-6)
 run from the same LAMMPS data file by both codes. Particle-steps per second (ps/s); "loop" excludes
 start-up as LAMMPS's Loop time does (dem-sim's includes the samples and the frame of the last step,
 not the final checkpoint written after the run, as LAMMPS's leaves out a write_restart), "process"
@@ -320,7 +319,7 @@ is the whole command. These machines are noisy: compare within a row.
                 "Each combination of effects (attraction, damping, friction, Lees-Edwards image terms, stress\n"
                 "sampling) is its own compiled kernel, chosen once at set-up. The dry scene runs the kernel without\n"
                 "attraction code (`NoCohesion` instantiation); the second row is a separate build that has no\n"
-                "attraction code at all. Median of the interleaved repetitions; ratio > 1 is faster than the dry\n"
+                "attraction code at all. Best of the interleaved repetitions; ratio > 1 is faster than the dry\n"
                 "reference.\n\n"
                 "| scene | ps/s | over dry |\n|---|---|---|\n")
         for name, ps in effect_rows:
