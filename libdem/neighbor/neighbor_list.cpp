@@ -174,14 +174,14 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
 
 void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     const std::size_t n = p.size();
-    // Springs of the old list by storage index, only the non-zero ones (the contacts).
-    struct Spring {
-        std::uint32_t j;
-        double sx, sy;
-    };
-    std::vector<std::uint32_t> old_first;
-    std::vector<Spring> old_springs;
-    if (keep_history_ && position_.size() == n) {
+    // Springs of the old list by storage index, only the non-zero ones (the contacts); the
+    // buffers are kept for their capacity.
+    std::vector<std::uint32_t>& old_first = carried_first_;
+    std::vector<CarriedSpring>& old_springs = carried_springs_;
+    old_first.clear();
+    old_springs.clear();
+    const bool carry = keep_history_ && position_.size() == n;
+    if (carry) {
         old_first.assign(n + 1, 0);
         for (std::size_t i = 0; i < n; ++i) {
             const Row r = row(i);
@@ -238,7 +238,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
                 double& gap = slot_gap_[block_start_[b] / kLanes + s];
                 gap = std::min(gap, rows_[k][s].gap);
             }
-            if (old_first.empty() || k >= n) continue;
+            if (!carry || k >= n) continue;
             const std::uint32_t i = order_[k];
             for (std::size_t s = 0; s < len; ++s) {
                 const std::uint32_t j = rows_[k][s].j;

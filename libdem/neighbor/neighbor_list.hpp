@@ -160,6 +160,13 @@ private:
     bool skip_unreachable_ = true;
     std::size_t entry_count_ = 0;
     std::vector<std::vector<Candidate>> rows_; ///< build scratch, kept for its capacity
+    struct CarriedSpring {
+        std::uint32_t j;
+        double sx, sy;
+    };
+    /// Build scratch: the old list's springs by storage index (kept for their capacity).
+    std::vector<std::uint32_t> carried_first_;
+    std::vector<CarriedSpring> carried_springs_;
     TangentialHistory history_;
     std::vector<double> build_x_, build_y_;
     std::int64_t build_step_ = 0;
