@@ -88,9 +88,7 @@ struct CoulombFriction {
                                          simd::Reg sx0, simd::Reg sy0, simd::Reg& sx, simd::Reg& sy,
                                          simd::Reg& fs1, simd::Reg& fs2) const {
         if (!simd::any(near)) return;
-        const simd::RegMask magnitude = simd::RegMask{} + 0x7fffffffffffffffLL;
-        const simd::Reg fn =
-            mu * reinterpret_cast<simd::Reg>(reinterpret_cast<simd::RegMask>(t) & magnitude);
+        const simd::Reg fn = mu * simd::abs(t);
         const simd::RegMask spring_nonzero = (sx0 * sx0 + sy0 * sy0) != 0.0;
         const simd::Reg fs = simd::sqrt(fs_sq);
         const simd::RegMask slipping = fs > fn;

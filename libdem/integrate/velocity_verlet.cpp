@@ -56,12 +56,6 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
     const double* __restrict kv = k.velocity.data();
     const double* __restrict ks = k.spin.data();
     constexpr double kLargest = std::numeric_limits<double>::max();
-    const auto ld = [](const double* a) {
-        Reg v;
-        __builtin_memcpy(&v, a, sizeof v);
-        return v;
-    };
-    const RegMask magnitude = RegMask{} + 0x7fffffffffffffffLL;
     enum Field { X, Y, OMEGA, VY, VX, RADIUS, MASS, RADIUS_OMEGA }; // ParticleRecord's order
 
     // Branch-free, a register of particles at a time (records in, transposed to fields, and back);
@@ -75,8 +69,9 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
         for (std::size_t i = 0; i < full; i += W) {
             Reg f[8];
             simd::loadFields(records + i, f);
-            const Reg fxi = ld(fx + i), fyi = ld(fy + i), tqi = ld(torque + i);
-            const Reg kvi = ld(kv + i), ksi = ld(ks + i);
+            const Reg fxi = simd::loadReg(fx + i), fyi = simd::loadReg(fy + i),
+                      tqi = simd::loadReg(torque + i);
+            const Reg kvi = simd::loadReg(kv + i), ksi = simd::loadReg(ks + i);
             if (pending_half_kick) {
                 f[VX] = f[VX] + kvi * fxi;
                 f[VY] = f[VY] + kvi * fyi;
@@ -90,10 +85,9 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
             f[RADIUS_OMEGA] = f[RADIUS] * f[OMEGA];
             simd::storeFields(records + i, f);
             const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
-            mine.non_finite |=
-                ~(reinterpret_cast<Reg>(reinterpret_cast<RegMask>(sum) & magnitude) <= kLargest);
+            mine.non_finite |= ~(simd::abs(sum) <= kLargest);
             mine.outside |= (f[X] < xlo) | (f[X] >= xhi) | (f[Y] < ylo) | (f[Y] >= yhi);
-            const Reg dx = f[X] - ld(ref_x + i), dy = f[Y] - ld(ref_y + i);
+            const Reg dx = f[X] - simd::loadReg(ref_x + i), dy = f[Y] - simd::loadReg(ref_y + i);
             const Reg d2 = dx * dx + dy * dy;
             mine.max_sq = mine.max_sq < d2 ? d2 : mine.max_sq;
         }

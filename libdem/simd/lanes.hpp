@@ -112,12 +112,20 @@ struct VecD {
 }
 
 /// |a| by clearing the sign bit (as std::fabs: -0.0 becomes +0.0).
-[[gnu::always_inline]] inline VecD abs(VecD a) {
+[[gnu::always_inline]] inline Reg abs(Reg a) {
     const RegMask magnitude = RegMask{} + 0x7fffffffffffffffLL;
-    return {reinterpret_cast<Reg>(reinterpret_cast<RegMask>(a.lo) & magnitude),
-            reinterpret_cast<Reg>(reinterpret_cast<RegMask>(a.hi) & magnitude)};
+    return reinterpret_cast<Reg>(reinterpret_cast<RegMask>(a) & magnitude);
+}
+[[gnu::always_inline]] inline VecD abs(VecD a) {
+    return {abs(a.lo), abs(a.hi)};
 }
 
+/// One register of doubles from p (unaligned).
+[[gnu::always_inline]] inline Reg loadReg(const double* p) {
+    Reg v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
 [[gnu::always_inline]] inline VecD load(const double* p) {
     VecD v;
     __builtin_memcpy(&v.lo, p, sizeof v.lo);
