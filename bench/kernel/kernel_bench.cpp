@@ -4,7 +4,8 @@
 // Usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions]
 // (dry model, rate 1e-4, dt 2.5e-3; threads from OMP_NUM_THREADS). The state after the warm-up
 // steps is frozen; each repetition evaluates the forces and advances the springs as a time step
-// does, then puts the springs back. The machine is noisy: compare builds interleaved, min of runs.
+// does, then puts the springs back. The time step is timed as Simulation::step() and as
+// Simulation::advance(). The machine is noisy: compare builds interleaved, min of runs.
 #include "libdem/io/lammps_data.hpp"
 #include "libdem/sim/simulation.hpp"
 
@@ -64,11 +65,22 @@ int main(int argc, char** argv) try {
     std::printf("force evaluation: %.2f ns per particle (N = %zu, best of 5 rounds)\n",
                 best * 1e9 / n, p.size());
 
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int s = 0; s < reps; ++s)
-        sim.step(false);
-    std::printf("time step: %.2f ns per particle-step (%d steps on)\n",
-                seconds(t0) * 1e9 / reps / n, reps);
+    // Steps one call at a time (as a caller that looks at every step) and in runs (as dem-sim
+    // runs the steps between two samples), alternately, best of 5 rounds each.
+    double one_by_one = 1e30, in_runs = 1e30;
+    for (int round = 0; round < 5; ++round) {
+        auto t0 = std::chrono::steady_clock::now();
+        for (int s = 0; s < reps / 5; ++s)
+            sim.step(false);
+        one_by_one = std::min(one_by_one, seconds(t0) / (reps / 5));
+        t0 = std::chrono::steady_clock::now();
+        sim.advance(reps / 5);
+        in_runs = std::min(in_runs, seconds(t0) / (reps / 5));
+    }
+    std::printf("time step, one call each: %.2f ns per particle-step (best of 5 rounds)\n",
+                one_by_one * 1e9 / n);
+    std::printf("time step, runs of %d steps: %.2f ns per particle-step\n", reps / 5,
+                in_runs * 1e9 / n);
     return 0;
 } catch (const std::exception& e) {
     std::fprintf(stderr, "dem-bench-kernel: %s\n", e.what());

@@ -1,6 +1,9 @@
 #include "libdem/contact/force_field.hpp"
 
 #include "libdem/contact/pair_kernel.hpp"
+#include "libdem/parallel/team.hpp"
+
+#include <omp.h>
 
 #include <cmath>
 #include <sstream>
@@ -32,14 +35,14 @@ template <class Friction> Friction makeFriction(const ContactParameters& c, doub
 
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample, bool Update>
 void runKernel(const ForceField& ff, const simd::ParticleRecord* rec, const double* eta_n,
-               Particles& p, const LeesEdwardsBox& box, NeighborList& list,
-               ParticleVirials* sample) {
+               Particles& p, const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
+               std::size_t block_begin, std::size_t block_end, double approach) {
     const ContactParameters& c = ff.parameters();
     const ContactLaw<Cohesion, Damping, Friction> law{
         LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c), makeDamping<Damping>(c),
         makeFriction<Friction>(c, ff.dt())};
-    computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(law, rec, eta_n, box,
-                                                                             list, p, sample);
+    computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(
+        law, rec, eta_n, box, list, p, sample, block_begin, block_end, approach);
 }
 
 template <class Cohesion, class Damping, class Friction>
@@ -132,34 +135,54 @@ void gatherRecords(const Particles& p, const NeighborList& list,
     }
 }
 
+void ForceField::prepare(const std::vector<simd::ParticleRecord>& records,
+                         const NeighborList& list) {
+    if (records.size() != list.kernelOrder().size())
+        throw std::logic_error("ForceField: " + std::to_string(records.size()) +
+                               " records for a list of " +
+                               std::to_string(list.kernelOrder().size()) + " kernel positions");
+    if (!params_.hasDamping() || eta_n_build_ == list.buildCount()) return;
+    // Per list entry, once per build: the kernel then divides only where it must.
+    const simd::ParticleRecord* rec = records.data();
+    eta_n_.assign(list.tableSize(), 0.0);
+    const std::uint32_t* nbr = list.slotNeighbors();
+    const double gamma_n = params_.gamma_n;
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < list.blockCount(); ++b)
+        for (std::uint32_t s = 0; s < list.blockSlots(b); ++s)
+            for (int l = 0; l < simd::kLanes; ++l) {
+                const std::size_t e = list.blockStart(b) + s * simd::kLanes + l;
+                eta_n_[e] = ViscousNormalDamping::etaN(rec[b * simd::kLanes + l].mass,
+                                                       rec[nbr[e]].mass, gamma_n);
+            }
+    eta_n_build_ = list.buildCount();
+}
+
+void ForceField::computeBlocks(const std::vector<simd::ParticleRecord>& records, Particles& p,
+                               const LeesEdwardsBox& box, NeighborList& list,
+                               ParticleVirials* sample, bool update_history,
+                               std::size_t block_begin, std::size_t block_end,
+                               double approach) const {
+    // A box that has never been sheared (offset and rate zero) needs no image terms.
+    const bool sheared = box.offset() != 0.0 || box.shearRate() != 0.0;
+    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](
+        *this, records.data(), eta_n_.data(), p, box, list, sample, block_begin, block_end,
+        approach);
+}
+
 void ForceField::compute(const std::vector<simd::ParticleRecord>& records, Particles& p,
                          const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
                          bool update_history) {
-    if (records.size() != list.kernelOrder().size())
-        throw std::logic_error("ForceField::compute: " + std::to_string(records.size()) +
-                               " records for a list of " +
-                               std::to_string(list.kernelOrder().size()) + " kernel positions");
+    prepare(records, list);
     if (sample && sample->size() != p.size()) sample->resize(p.size());
-    const simd::ParticleRecord* rec = records.data();
-    if (params_.hasDamping() && eta_n_build_ != list.buildCount()) {
-        // Per list entry, once per build: the kernel then divides only where it must.
-        eta_n_.assign(list.tableSize(), 0.0);
-        const std::uint32_t* nbr = list.slotNeighbors();
-        const double gamma_n = params_.gamma_n;
-#pragma omp parallel for schedule(static)
-        for (std::size_t b = 0; b < list.blockCount(); ++b)
-            for (std::uint32_t s = 0; s < list.blockSlots(b); ++s)
-                for (int l = 0; l < simd::kLanes; ++l) {
-                    const std::size_t e = list.blockStart(b) + s * simd::kLanes + l;
-                    eta_n_[e] = ViscousNormalDamping::etaN(rec[b * simd::kLanes + l].mass,
-                                                           rec[nbr[e]].mass, gamma_n);
-                }
-        eta_n_build_ = list.buildCount();
+    const double approach = list.approach();
+#pragma omp parallel
+    {
+        const parallel::Range mine =
+            parallel::staticRange(list.blockCount(), omp_get_thread_num(), omp_get_num_threads());
+        computeBlocks(records, p, box, list, sample, update_history, mine.begin, mine.end,
+                      approach);
     }
-    // A box that has never been sheared (offset and rate zero) needs no image terms.
-    const bool sheared = box.offset() != 0.0 || box.shearRate() != 0.0;
-    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](*this, rec, eta_n_.data(), p,
-                                                                      box, list, sample);
 }
 
 std::string ForceField::kernelName() const {

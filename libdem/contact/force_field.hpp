@@ -8,6 +8,7 @@
 #include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,18 @@ public:
                  const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
                  bool update_history);
 
+    /// What compute() does once per list build (eta_n = m_red gamma_n of every list entry), for
+    /// callers of computeBlocks. Throws std::logic_error when the records do not fit the list.
+    void prepare(const std::vector<simd::ParticleRecord>& records, const NeighborList& list);
+    /// compute() for the blocks [block_begin, block_end) of the list alone, after prepare(), for
+    /// a thread of a team that has split the blocks: it writes the forces (and virials) of those
+    /// blocks' particles and their springs, nothing else. `approach`: the list's approach bound
+    /// (NeighborList::approach(), or the team's copy of it). `sample` must be sized already.
+    void computeBlocks(const std::vector<simd::ParticleRecord>& records, Particles& p,
+                       const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
+                       bool update_history, std::size_t block_begin, std::size_t block_end,
+                       double approach) const;
+
     const ContactParameters& parameters() const { return params_; }
     double dt() const { return dt_; }
     bool needsHistory() const { return params_.hasFriction(); }
@@ -39,7 +52,8 @@ public:
     std::string kernelName() const;
 
     using Kernel = void (*)(const ForceField&, const simd::ParticleRecord*, const double*,
-                            Particles&, const LeesEdwardsBox&, NeighborList&, ParticleVirials*);
+                            Particles&, const LeesEdwardsBox&, NeighborList&, ParticleVirials*,
+                            std::size_t, std::size_t, double);
 
 private:
     ContactParameters params_;

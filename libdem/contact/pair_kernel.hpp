@@ -44,17 +44,19 @@ struct VirialLanes : VirialSums<VecD, VecD> {
 /// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()),
 /// `eta_n` the damping coefficient m_red gamma_n of every list entry (read only with damping).
 /// Sheared: the box has a non-zero offset or shear rate (otherwise the image terms are skipped).
+/// The blocks [block_begin, block_end) only (a thread's share); `approach`: the list's approach
+/// bound, for the slots that may be skipped.
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample,
           bool UpdateHistory>
 void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                         const simd::ParticleRecord* rec, const double* eta_n,
                         const LeesEdwardsBox& box, NeighborList& list, Particles& p,
-                        ParticleVirials* sample) {
+                        ParticleVirials* sample, std::size_t block_begin, std::size_t block_end,
+                        double approach) {
     using simd::select;
     using simd::zeroUnless;
     constexpr int W = simd::kLanes;
     const std::size_t n = p.size();
-    const std::size_t blocks = list.blockCount();
     const std::uint32_t* __restrict nbr = list.slotNeighbors();
     const double* __restrict lengths = list.rowLengths();
     const std::uint32_t* __restrict order = list.kernelOrder().data();
@@ -63,8 +65,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
     const double lx = box.lx(), ly = box.ly(), half_lx = 0.5 * lx, half_ly = 0.5 * ly;
     const double offset = box.imageOffset(), image_speed = box.shearRate() * ly;
 
-#pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::size_t b = block_begin; b < block_end; ++b) {
         std::uint32_t own[W];
         for (int l = 0; l < W; ++l)
             own[l] = static_cast<std::uint32_t>(b * W + l);
@@ -73,7 +74,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
         VecD fx{}, fy{}, tq{};
         [[maybe_unused]] VirialLanes acc;
 
-        const std::uint32_t slots = list.reachableSlots(b);
+        const std::uint32_t slots = list.reachableSlots(b, approach);
         const std::size_t first = list.blockStart(b); // once: the stores below may alias the list
         for (std::uint32_t s = 0; s < slots; ++s) {
             const std::size_t e = first + std::size_t{s} * W;

@@ -1,8 +1,12 @@
 #include "libdem/integrate/velocity_verlet.hpp"
 
+#include "libdem/parallel/team.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include <omp.h>
 
 namespace dem {
 namespace {
@@ -24,29 +28,17 @@ KickFactors kickFactors(const Particles& p, double dt) {
     return k;
 }
 
-namespace {
+DriftOutcome DriftOutcome::merged(const DriftOutcome& other) const {
+    return {finite && other.finite, std::max(max_displacement_sq, other.max_displacement_sq)};
+}
 
-/// Per-thread results of the drift pass; every combination (or, max) is order-independent.
-struct DriftLanes {
-    simd::RegMask non_finite{}, outside{};
-    simd::Reg max_sq{};
-    void merge(const DriftLanes& o) {
-        non_finite |= o.non_finite;
-        outside |= o.outside;
-        max_sq = max_sq < o.max_sq ? o.max_sq : max_sq;
-    }
-};
-
-} // namespace
-
-DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
-                           const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
-                           double* ref_y, bool pending_half_kick) {
+DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
+                        const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
+                        double* ref_y, bool pending_half_kick, std::size_t begin, std::size_t end) {
     using simd::Reg;
     using simd::RegMask;
     constexpr int W = 8; // one register of particles
-    const std::size_t n = forces.size();
-    const std::size_t full = n / W * W;
+    const std::size_t full = begin + (end - begin) / W * W;
     const double dt = k.dt;
     const double xlo = box.xlo(), xhi = box.xlo() + box.lx();
     const double ylo = box.ylo(), yhi = box.ylo() + box.ly();
@@ -60,48 +52,43 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
 
     // Branch-free, a register of particles at a time (records in, transposed to fields, and back);
     // a wrap moves a particle and its reference alike, so the displacement is measured before it.
-    // The few that left the cell are wrapped after.
-    DriftLanes all;
-#pragma omp parallel
-    {
-        DriftLanes mine;
-#pragma omp for schedule(static) nowait
-        for (std::size_t i = 0; i < full; i += W) {
-            Reg f[8];
-            simd::loadFields(records + i, f);
-            const Reg fxi = simd::loadReg(fx + i), fyi = simd::loadReg(fy + i),
-                      tqi = simd::loadReg(torque + i);
-            const Reg kvi = simd::loadReg(kv + i), ksi = simd::loadReg(ks + i);
-            if (pending_half_kick) {
-                f[VX] = f[VX] + kvi * fxi;
-                f[VY] = f[VY] + kvi * fyi;
-                f[OMEGA] = f[OMEGA] + ksi * tqi;
-            }
+    // The few that left the cell are wrapped after. Every combination (or, max) of the lanes is
+    // order-independent.
+    RegMask non_finite{}, outside{};
+    Reg max_sq{};
+    for (std::size_t i = begin; i < full; i += W) {
+        Reg f[8];
+        simd::loadFields(records + i, f);
+        const Reg fxi = simd::loadReg(fx + i), fyi = simd::loadReg(fy + i),
+                  tqi = simd::loadReg(torque + i);
+        const Reg kvi = simd::loadReg(kv + i), ksi = simd::loadReg(ks + i);
+        if (pending_half_kick) {
             f[VX] = f[VX] + kvi * fxi;
             f[VY] = f[VY] + kvi * fyi;
-            f[X] = f[X] + dt * f[VX];
-            f[Y] = f[Y] + dt * f[VY];
             f[OMEGA] = f[OMEGA] + ksi * tqi;
-            f[RADIUS_OMEGA] = f[RADIUS] * f[OMEGA];
-            simd::storeFields(records + i, f);
-            const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
-            mine.non_finite |= ~(simd::abs(sum) <= kLargest);
-            mine.outside |= (f[X] < xlo) | (f[X] >= xhi) | (f[Y] < ylo) | (f[Y] >= yhi);
-            const Reg dx = f[X] - simd::loadReg(ref_x + i), dy = f[Y] - simd::loadReg(ref_y + i);
-            const Reg d2 = dx * dx + dy * dy;
-            mine.max_sq = mine.max_sq < d2 ? d2 : mine.max_sq;
         }
-#pragma omp critical
-        all.merge(mine);
+        f[VX] = f[VX] + kvi * fxi;
+        f[VY] = f[VY] + kvi * fyi;
+        f[X] = f[X] + dt * f[VX];
+        f[Y] = f[Y] + dt * f[VY];
+        f[OMEGA] = f[OMEGA] + ksi * tqi;
+        f[RADIUS_OMEGA] = f[RADIUS] * f[OMEGA];
+        simd::storeFields(records + i, f);
+        const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
+        non_finite |= ~(simd::abs(sum) <= kLargest);
+        outside |= (f[X] < xlo) | (f[X] >= xhi) | (f[Y] < ylo) | (f[Y] >= yhi);
+        const Reg dx = f[X] - simd::loadReg(ref_x + i), dy = f[Y] - simd::loadReg(ref_y + i);
+        const Reg d2 = dx * dx + dy * dy;
+        max_sq = max_sq < d2 ? d2 : max_sq;
     }
-    bool non_finite = false, outside = false;
-    double max_sq = 0.0;
+    bool any_non_finite = false, any_outside = false;
+    double largest_sq = 0.0;
     for (int l = 0; l < W; ++l) {
-        non_finite = non_finite || all.non_finite[l] != 0;
-        outside = outside || all.outside[l] != 0;
-        max_sq = std::max(max_sq, all.max_sq[l]);
+        any_non_finite = any_non_finite || non_finite[l] != 0;
+        any_outside = any_outside || outside[l] != 0;
+        largest_sq = std::max(largest_sq, max_sq[l]);
     }
-    for (std::size_t i = full; i < n; ++i) { // the last partial register, one by one
+    for (std::size_t i = full; i < end; ++i) { // the last partial register, one by one
         simd::ParticleRecord& r = records[i];
         if (pending_half_kick) {
             r.vx += kv[i] * fx[i];
@@ -114,15 +101,14 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
         r.y += dt * r.vy;
         r.omega += ks[i] * torque[i];
         r.radius_omega = r.radius * r.omega;
-        non_finite = non_finite || !(std::fabs(r.x + r.y + r.vx + r.vy + r.omega) <= kLargest);
-        outside = outside || r.x < xlo || r.x >= xhi || r.y < ylo || r.y >= yhi;
+        any_non_finite =
+            any_non_finite || !(std::fabs(r.x + r.y + r.vx + r.vy + r.omega) <= kLargest);
+        any_outside = any_outside || r.x < xlo || r.x >= xhi || r.y < ylo || r.y >= yhi;
         const double dx = r.x - ref_x[i], dy = r.y - ref_y[i];
-        max_sq = std::max(max_sq, dx * dx + dy * dy);
+        largest_sq = std::max(largest_sq, dx * dx + dy * dy);
     }
-    const bool finite = !non_finite;
-    if (outside && finite) {
-#pragma omp parallel for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
+    if (any_outside && !any_non_finite) {
+        for (std::size_t i = begin; i < end; ++i) {
             simd::ParticleRecord& r = records[i];
             if (r.x >= xlo && r.x < xhi && r.y >= ylo && r.y < yhi) continue;
             const LeesEdwardsBox::Shift s = box.wrap(r.x, r.y, r.vx);
@@ -130,7 +116,23 @@ DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& force
             ref_y[i] += s.dy;
         }
     }
-    return {finite, max_sq};
+    return {!any_non_finite, largest_sq};
+}
+
+DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
+                           const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
+                           double* ref_y, bool pending_half_kick) {
+    DriftOutcome all;
+#pragma omp parallel
+    {
+        const parallel::Range mine = parallel::blockParticles(forces.size(), omp_get_thread_num(),
+                                                              omp_get_num_threads(), simd::kLanes);
+        const DriftOutcome part = driftRange(records, forces, k, box, ref_x, ref_y,
+                                             pending_half_kick, mine.begin, mine.end);
+#pragma omp critical
+        all = all.merged(part);
+    }
+    return all;
 }
 
 void kick(Particles& p, const KickFactors& k) {

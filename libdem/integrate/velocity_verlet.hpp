@@ -6,6 +6,7 @@
 #include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
+#include <cstddef>
 #include <vector>
 
 namespace dem {
@@ -23,6 +24,8 @@ KickFactors kickFactors(const Particles& p, double dt);
 struct DriftOutcome {
     bool finite = true;               ///< every x, y, vx, vy, omega is finite
     double max_displacement_sq = 0.0; ///< largest |x - reference|^2
+    /// The outcome of two parts of the particles together (order-independent).
+    DriftOutcome merged(const DriftOutcome& other) const;
 };
 
 /// The start of a step, in one pass over the pair kernel's records (which carry the dynamic state
@@ -35,6 +38,11 @@ struct DriftOutcome {
 DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
                            const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
                            double* ref_y, bool pending_half_kick);
+/// kickDriftWrap for the particles [begin, end) alone (begin a multiple of 8), for a thread of a
+/// team that has split them: it reads and writes nothing outside its range.
+DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
+                        const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
+                        double* ref_y, bool pending_half_kick, std::size_t begin, std::size_t end);
 /// Second half-kick, with the forces of the new positions.
 void kick(Particles& p, const KickFactors& k);
 

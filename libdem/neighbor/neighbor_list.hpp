@@ -17,6 +17,7 @@
 #include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -47,6 +48,13 @@ public:
     /// needsRebuildAfter, and when the list stays, remember how far pairs may have closed in since
     /// the build (for reachableSlots).
     bool advance(double max_displacement_sq, const LeesEdwardsBox& box);
+    /// How far two particles may have closed in since the build, given the largest squared
+    /// displacement: twice the displacement plus the Lees-Edwards offset change.
+    double approachBound(double max_displacement_sq, const LeesEdwardsBox& box) const;
+    /// The largest approach bound advance() has remembered since the build.
+    double approach() const { return approach_; }
+    /// advance()'s memory, for a team of threads that ran steps on its own copy of it.
+    void recordApproach(double approach) { approach_ = std::max(approach_, approach); }
     /// false: reachableSlots is every slot (a reference that must give the same bits).
     void setSkipUnreachableSlots(bool skip) { skip_unreachable_ = skip; }
     /// Leading slots of block b that may hold an interacting pair now: a pair whose separation
@@ -54,9 +62,10 @@ public:
     /// cannot interact (the minimum-image distance changes by at most the sum of the two
     /// displacements and the offset change). The block's later slots are skipped unread: they
     /// hold no interaction and no spring, so skipping them changes no bit.
-    [[gnu::always_inline]] std::uint32_t reachableSlots(std::size_t b) const {
+    /// `approach`: approach() (or a team's copy of it).
+    [[gnu::always_inline]] std::uint32_t reachableSlots(std::size_t b, double approach) const {
         if (!skip_unreachable_) return block_slots_[b];
-        const double reach = approach_ + 1e-9 * (1.0 + skin_); // far above rounding
+        const double reach = approach + 1e-9 * (1.0 + skin_); // far above rounding
         const double* gap = slot_gap_.data() + block_start_[b] / kLanes;
         std::uint32_t s = block_slots_[b];
         while (s > 0 && gap[s - 1] >= reach)
@@ -142,7 +151,6 @@ private:
         std::int64_t id;
         std::uint32_t j;
     };
-    double approachBound(double max_displacement_sq, const LeesEdwardsBox& box) const;
     void collectRows(const Particles& p, const LeesEdwardsBox& box,
                      std::vector<std::vector<Candidate>>& rows);
 

@@ -74,10 +74,17 @@ public:
         const auto start = Clock::now();
         auto last_checkpoint = start;
         double last_checkpoint_strain = sim_.box().strain();
-        const std::int64_t first = sim_.stepCount() + 1;
-        for (std::int64_t step = first; step <= target; ++step) {
-            const bool frame = step == target ||
-                               (params_.frame_interval > 0 && step % params_.frame_interval == 0);
+        const std::int64_t cadence = checkCadence(sim_.particleCount());
+        while (sim_.stepCount() < target) {
+            // The steps that need nothing but the step itself run as one (Simulation::advance).
+            const std::int64_t step =
+                nextStepToWatch(sim_.stepCount() + 1, target, cadence, last_checkpoint_strain);
+            const std::int64_t quiet = step - 1 - sim_.stepCount();
+            if (quiet > 0) {
+                sim_.advance(quiet);
+                report_.steps_run += quiet;
+            }
+            const bool frame = isFrameStep(step, target);
             const bool sample = frame || step % params_.sample_interval == 0;
             sim_.step(sample);
             ++report_.steps_run;
@@ -99,13 +106,9 @@ public:
                 writer_.commit(false);
                 break;
             }
-            const bool due =
-                (params_.checkpoint_interval > 0 && step % params_.checkpoint_interval == 0) ||
-                (params_.checkpoint_strain > 0.0 &&
-                 std::fabs(sim_.box().strain() - last_checkpoint_strain) >=
-                     params_.checkpoint_strain) ||
-                (params_.checkpoint_wall > 0.0 &&
-                 secondsSince(last_checkpoint) >= params_.checkpoint_wall);
+            const bool due = checkpointDue(step, sim_.box(), last_checkpoint_strain) ||
+                             (params_.checkpoint_wall > 0.0 &&
+                              secondsSince(last_checkpoint) >= params_.checkpoint_wall);
             if (due) {
                 checkpoint();
                 writer_.commit();
@@ -124,6 +127,39 @@ public:
         report_.steps_done = sim_.stepCount();
         report_.neighbor_builds = sim_.neighborList().buildCount();
         report_.last = sim_.observables();
+    }
+
+    /// Steps between two looks at the wall clock and the stop signal: 256 (the progress
+    /// cadence), fewer for large systems, so that a signal is answered within about 2e6
+    /// particle-steps (a fraction of a second).
+    static std::int64_t checkCadence(std::size_t particles) {
+        const std::int64_t by_size =
+            static_cast<std::int64_t>((std::size_t{1} << 21) / std::max<std::size_t>(1, particles));
+        return std::clamp<std::int64_t>(by_size, 1, 256);
+    }
+    bool isFrameStep(std::int64_t step, std::int64_t target) const {
+        return step == target || (params_.frame_interval > 0 && step % params_.frame_interval == 0);
+    }
+    /// A checkpoint by step count or by strain is due after `step` (the box at that step).
+    bool checkpointDue(std::int64_t step, const LeesEdwardsBox& box,
+                       double last_checkpoint_strain) const {
+        return (params_.checkpoint_interval > 0 && step % params_.checkpoint_interval == 0) ||
+               (params_.checkpoint_strain > 0.0 &&
+                std::fabs(box.strain() - last_checkpoint_strain) >= params_.checkpoint_strain);
+    }
+    /// The first step from `from` on that samples, writes a frame or a checkpoint by count or
+    /// strain, ends the run, or is a multiple of `cadence` (progress, wall clock, signal); the
+    /// steps before it need nothing but stepping.
+    std::int64_t nextStepToWatch(std::int64_t from, std::int64_t target, std::int64_t cadence,
+                                 double last_checkpoint_strain) const {
+        LeesEdwardsBox probe = sim_.box(); // the strain of a step, as the box will compute it
+        for (std::int64_t step = from;; ++step) {
+            probe.setStep(step);
+            if (step >= target || step % cadence == 0 || step % 256 == 0 ||
+                isFrameStep(step, target) || step % params_.sample_interval == 0 ||
+                checkpointDue(step, probe, last_checkpoint_strain))
+                return step;
+        }
     }
 
     void record(bool frame) {
@@ -469,8 +505,7 @@ std::vector<VerifiedSegment> verifyRun(const std::string& path) {
         box.setStep(from.step);
         Simulation sim = restore(from, to.parameters, box);
         if (!samePhysics(to.parameters, from.parameters)) sim.setup(false);
-        while (sim.stepCount() < to.step)
-            sim.step(false);
+        sim.advance(to.step - sim.stepCount());
         const Particles& a = sim.particles();
         const Particles& b = to.particles;
         auto compare = [&](const char* name, const std::vector<double>& x,

@@ -1,6 +1,9 @@
 #include "libdem/sim/simulation.hpp"
 
 #include "libdem/integrate/velocity_verlet.hpp"
+#include "libdem/parallel/team.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -264,6 +267,10 @@ void Simulation::step(bool sample) {
                       list_.referenceY(), half_kick_pending_);
     half_kick_pending_ = false;
     soa_current_ = false;
+    finishStep(drift, sample);
+}
+
+void Simulation::finishStep(const DriftOutcome& drift, bool sample) {
     if (!drift.finite) {
         syncParticles();
         checkFinite();
@@ -279,6 +286,88 @@ void Simulation::step(bool sample) {
     } else {
         half_kick_pending_ = true;
     }
+}
+
+void Simulation::advance(std::int64_t steps) {
+    while (steps > 0) {
+        absorbChanges();
+        stateChanged();
+        const TeamSteps run = runTeamSteps(steps);
+        steps -= run.completed;
+        if (run.interrupted) {
+            finishStep(run.drift, false);
+            --steps;
+        }
+    }
+}
+
+Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
+    force_field_.prepare(records_, list_);
+    struct alignas(64) PaddedDrift { // a line of its own: written by one thread, read by all
+        DriftOutcome drift;
+    };
+    const int capacity = std::max(1, omp_get_max_threads());
+    std::vector<PaddedDrift> drifts(static_cast<std::size_t>(capacity));
+    parallel::TeamBarrier barrier(capacity);
+    const std::size_t n = particles_.size();
+    const std::size_t blocks = list_.blockCount();
+    const double drag = settings_.drag;
+    TeamSteps run;
+    double team_approach = list_.approach();
+    LeesEdwardsBox team_box = box_;
+#pragma omp parallel num_threads(capacity)
+    {
+        const int t = omp_get_thread_num();
+        const int team = omp_get_num_threads();
+#pragma omp single
+        barrier.setSize(team);
+        // Each thread's particles are its blocks' own: what its drift pass writes, its kernel
+        // reads first, and only the particles along the two seams cross to the other threads.
+        const parallel::Range mine = parallel::blockParticles(n, t, team, simd::kLanes);
+        const parallel::Range my_blocks = parallel::staticRange(blocks, t, team);
+        LeesEdwardsBox box = box_; // every thread advances its own copy alike
+        double approach = list_.approach();
+        bool pending_half_kick = half_kick_pending_;
+        std::int64_t done = 0;
+        DriftOutcome all;
+        for (; done < steps; ++done) {
+            box.setStep(box.step() + 1);
+            drifts[static_cast<std::size_t>(t)].drift =
+                driftRange(records_.data(), particles_, kick_factors_, box, list_.referenceX(),
+                           list_.referenceY(), pending_half_kick, mine.begin, mine.end);
+            pending_half_kick = true;
+            barrier.arriveAndWait(t); // every record has moved
+            all = DriftOutcome{};
+            for (int u = 0; u < team; ++u)
+                all = all.merged(drifts[static_cast<std::size_t>(u)].drift);
+            // The same decision on every thread: they leave the loop together.
+            if (!all.finite || list_.needsRebuildAfter(all.max_displacement_sq, box)) break;
+            approach = std::max(approach, list_.approachBound(all.max_displacement_sq, box));
+            force_field_.computeBlocks(records_, particles_, box, list_, nullptr, true,
+                                       my_blocks.begin, my_blocks.end, approach);
+            if (drag > 0.0)
+                for (std::size_t i = mine.begin; i < mine.end; ++i) {
+                    particles_.fx[i] -= drag * records_[i].vx; // as evaluate()
+                    particles_.fy[i] -= drag * records_[i].vy;
+                }
+            barrier.arriveAndWait(t); // no kernel reads a record the next drift pass moves
+        }
+        if (t == 0) {
+            team_box = box;
+            team_approach = approach;
+            run.completed = done;
+            run.interrupted = done < steps;
+            run.drift = all;
+        }
+    }
+    box_ = team_box;
+    list_.recordApproach(team_approach);
+    if (run.completed > 0 || run.interrupted) {
+        soa_current_ = false;
+        // The interrupted step's drift took the owed half-kick; finishStep() owes the next.
+        half_kick_pending_ = !run.interrupted;
+    }
+    return run;
 }
 
 void Simulation::checkFinite() const {

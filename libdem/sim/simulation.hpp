@@ -63,6 +63,11 @@ public:
     /// Throws NumericalFailure when a position or velocity becomes non-finite, or a sampled
     /// overlap exceeds the guard.
     void step(bool sample);
+    /// `steps` steps without a sample: the same bits as as many step(false) calls, faster. Between
+    /// list builds the steps run inside one parallel region, each thread advancing and evaluating
+    /// its own share of the particles, with two light barriers per step in place of two OpenMP
+    /// regions. Throws as step() does.
+    void advance(std::int64_t steps);
 
     /// The particles in ascending id order. The mutable form lets a caller change the state
     /// before the next setup() or step(), which take the changes over.
@@ -73,6 +78,7 @@ public:
     const NeighborList& neighborList() const { return list_; }
     const ForceField& forceField() const { return force_field_; }
     std::int64_t stepCount() const { return box_.step(); }
+    std::size_t particleCount() const { return particles_.size(); }
 
     /// Observables of the last sampled evaluation.
     const Observables& observables() const { return observables_; }
@@ -87,6 +93,18 @@ private:
     void checkFinite() const;
     void checkOverlap() const;
     void evaluate(bool sample, bool update_history);
+    /// The rest of a step after its drift pass: the checks, the list, the forces, and the sample.
+    void finishStep(const DriftOutcome& drift, bool sample);
+    /// What a run of unsampled steps by a team of threads did: `completed` whole steps, then,
+    /// when `interrupted`, the drift pass of one more, which needs a list build or found a
+    /// non-finite value (finishStep() with `drift` completes it).
+    struct TeamSteps {
+        std::int64_t completed = 0;
+        bool interrupted = false;
+        DriftOutcome drift;
+    };
+    /// Up to `steps` unsampled steps inside one parallel region, until the list must be rebuilt.
+    TeamSteps runTeamSteps(std::int64_t steps);
     /// Before using particles_: take over what a caller changed through particles().
     void absorbChanges();
     /// After changing particles_: particles() must be refreshed.

@@ -1,0 +1,202 @@
+// Simulation::advance runs the steps between samples inside one parallel region, each thread on
+// its own share of the particles. It must be invisible: the same bits as one step() call per
+// step, for any number of threads, through list builds (the team leaves the region for them),
+// wraps across the sheared boundary, drag, and a caller's change between runs; and a non-finite
+// state stops it with step()'s diagnosis.
+#include "dem_test_support.hpp"
+
+#include "libdem/parallel/team.hpp"
+#include "libdem/prepare/preparation.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+
+namespace {
+
+dem::Particles movingRandomState(int n, double phi, std::uint64_t seed, double& box_length) {
+    constexpr double kRatio = 1.4;
+    box_length = dem::boxLengthFor(n, phi, kRatio);
+    dem::Particles p = dem::placeRandomly(n, box_length, kRatio, seed);
+    std::mt19937_64 rng(seed + 1);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p.vx[i] = u(rng);
+        p.vy[i] = u(rng);
+        p.omega[i] = u(rng);
+    }
+    return p;
+}
+
+bool sameBits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+/// The first field in which two states differ, or "" when every bit agrees.
+std::string firstDifference(const dem::Particles& a, const dem::Particles& b) {
+    if (a.size() != b.size()) return "sizes";
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::string who = " of particle " + std::to_string(i);
+        if (!sameBits(a.x[i], b.x[i])) return "x" + who;
+        if (!sameBits(a.y[i], b.y[i])) return "y" + who;
+        if (!sameBits(a.vx[i], b.vx[i])) return "vx" + who;
+        if (!sameBits(a.vy[i], b.vy[i])) return "vy" + who;
+        if (!sameBits(a.omega[i], b.omega[i])) return "omega" + who;
+        if (!sameBits(a.fx[i], b.fx[i])) return "fx" + who;
+        if (!sameBits(a.fy[i], b.fy[i])) return "fy" + who;
+        if (!sameBits(a.torque[i], b.torque[i])) return "torque" + who;
+    }
+    return "";
+}
+
+std::string firstSpringDifference(const std::vector<dem::ContactRecord>& a,
+                                  const std::vector<dem::ContactRecord>& b) {
+    if (a.size() != b.size())
+        return "spring counts " + std::to_string(a.size()) + " and " + std::to_string(b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (a[k].id_i != b[k].id_i || a[k].id_j != b[k].id_j || !sameBits(a[k].sx, b[k].sx) ||
+            !sameBits(a[k].sy, b[k].sy))
+            return "spring " + std::to_string(k);
+    return "";
+}
+
+struct Scene {
+    dem::Particles start;
+    dem::LeesEdwardsBox box{1.0, 1.0, 0.0, 1.0};
+    dem::ContactParameters law;
+    dem::SimulationSettings settings;
+};
+
+Scene shearedScene(double drag) {
+    Scene s;
+    double length = 0.0;
+    s.start = movingRandomState(300, 0.82, 7, length); // N not a multiple of 16: a partial block
+    s.box = dem::LeesEdwardsBox(length, length, 0.05, 2.5e-3); // fast: builds and wraps
+    s.law = demtest::contactParameters(1.0, 0.5, 0.5, 0.5, 0.02);
+    s.settings = demtest::settingsWithSkin(0.2);
+    s.settings.drag = drag;
+    return s;
+}
+
+// Guards Simulation::advance against one step() per step, bit for bit, on 1 and 2 threads.
+void expectAdvanceMatchesSteps(const Scene& scene, int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    dem::Simulation stepped(scene.start, scene.box, scene.law, scene.settings);
+    dem::Simulation advanced(scene.start, scene.box, scene.law, scene.settings);
+    stepped.setup(false);
+    advanced.setup(false);
+    // Runs of several lengths, with a sampled step and a caller's change between some of them.
+    const int runs[] = {1, 37, 120, 5, 200};
+    for (int k = 0; k < 5; ++k) {
+        for (int s = 0; s < runs[k]; ++s)
+            stepped.step(false);
+        advanced.advance(runs[k]);
+        ASSERT_EQ(stepped.stepCount(), advanced.stepCount());
+        if (k == 2) {
+            stepped.particles().vy[7] += 0.01;
+            advanced.particles().vy[7] += 0.01;
+        }
+        if (k == 3) {
+            stepped.step(true);
+            advanced.step(true);
+            EXPECT_EQ(stepped.observables().total.xy, advanced.observables().total.xy);
+        }
+        ASSERT_EQ(firstDifference(stepped.particles(), advanced.particles()), "")
+            << "after run " << k << " on " << threads << " thread(s)";
+        ASSERT_EQ(firstSpringDifference(stepped.exportHistory(), advanced.exportHistory()), "")
+            << "after run " << k << " on " << threads << " thread(s)";
+    }
+    EXPECT_EQ(stepped.box().offset(), advanced.box().offset());
+    EXPECT_EQ(stepped.neighborList().buildCount(), advanced.neighborList().buildCount());
+    EXPECT_GT(advanced.neighborList().buildCount(), 4) << "the runs should rebuild the list";
+    EXPECT_FALSE(advanced.exportHistory().empty()) << "the scene should have springs";
+    omp_set_num_threads(saved);
+}
+
+TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnOneThread) {
+    expectAdvanceMatchesSteps(shearedScene(0.0), 1);
+}
+
+TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnTwoThreads) {
+    expectAdvanceMatchesSteps(shearedScene(0.0), 2);
+}
+
+TEST(UnitTeamSteps, AdvanceAppliesDragAsStepDoes) {
+    expectAdvanceMatchesSteps(shearedScene(0.3), 2);
+}
+
+// Guards: a non-finite value met inside a run stops it with step()'s diagnosis.
+TEST(UnitTeamSteps, NonFiniteStateStopsTheRunNamingTheParticle) {
+    const Scene scene = shearedScene(0.0);
+    dem::Simulation sim(scene.start, scene.box, scene.law, scene.settings);
+    sim.setup(false);
+    sim.advance(10);
+    const std::int64_t id = sim.particles().id[42];
+    sim.particles().vx[42] = std::numeric_limits<double>::infinity();
+    try {
+        sim.advance(10);
+        FAIL() << "an infinite velocity passed";
+    } catch (const dem::NumericalFailure& e) {
+        EXPECT_NE(std::string(e.what()).find("particle id " + std::to_string(id) + " "),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("step 11"), std::string::npos) << e.what();
+    }
+}
+
+// Guards the split: every item in exactly one thread's range, in order, sizes within one.
+TEST(UnitTeamSteps, StaticRangesCoverTheItemsOnce) {
+    for (std::size_t count : {0, 1, 7, 16, 513})
+        for (int team : {1, 2, 3, 8}) {
+            std::size_t next = 0, smallest = count, largest = 0;
+            for (int t = 0; t < team; ++t) {
+                const dem::parallel::Range r = dem::parallel::staticRange(count, t, team);
+                EXPECT_EQ(r.begin, next) << count << " items, thread " << t << " of " << team;
+                next = r.end;
+                smallest = std::min(smallest, r.end - r.begin);
+                largest = std::max(largest, r.end - r.begin);
+            }
+            EXPECT_EQ(next, count) << count << " items over " << team;
+            EXPECT_LE(largest - smallest, 1u) << count << " items over " << team;
+        }
+    // Particles by blocks of 16: whole blocks, the last one partial.
+    const dem::parallel::Range a = dem::parallel::blockParticles(300, 0, 2, 16);
+    const dem::parallel::Range b = dem::parallel::blockParticles(300, 1, 2, 16);
+    EXPECT_EQ(a.begin, 0u);
+    EXPECT_EQ(a.end, 160u);
+    EXPECT_EQ(b.begin, 160u);
+    EXPECT_EQ(b.end, 300u);
+}
+
+// Guards the barrier: what each thread wrote before arriving is what all read after it, round
+// after round (more threads than cores, so that waiters also go to sleep).
+TEST(UnitTeamSteps, BarrierPublishesEveryThreadsWrites) {
+    constexpr int kThreads = 4, kRounds = 2000;
+    dem::parallel::TeamBarrier barrier(kThreads);
+    std::atomic<int> wrong{0};
+    int written[kThreads] = {};
+#pragma omp parallel num_threads(kThreads)
+    {
+        const int t = omp_get_thread_num();
+#pragma omp single
+        barrier.setSize(omp_get_num_threads());
+        for (int round = 1; round <= kRounds; ++round) {
+            written[t] = round; // a plain write: the barrier must order it
+            barrier.arriveAndWait(t);
+            for (int u = 0; u < barrier.size(); ++u)
+                if (written[u] != round) wrong.fetch_add(1, std::memory_order_relaxed);
+            barrier.arriveAndWait(t); // nobody writes the next round before all have read
+        }
+    }
+    EXPECT_EQ(wrong.load(), 0);
+    EXPECT_EQ(barrier.size(), kThreads);
+}
+
+} // namespace
