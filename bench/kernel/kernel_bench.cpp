@@ -1,8 +1,8 @@
 // dem-bench-kernel: time the pair kernel alone on a fixed state, so that a change to the kernel is
 // measured without the trajectory changing under it, and the whole time step beside it.
 //
-// Usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions]
-// (dry model, rate 1e-4, dt 2.5e-3; threads from OMP_NUM_THREADS). The state after the warm-up
+// Usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions] [attraction a]
+// (the paper's model, dry unless a is given, rate 1e-4, dt 2.5e-3; threads from OMP_NUM_THREADS). The state after the warm-up
 // steps is frozen; each repetition evaluates the forces and advances the springs as a time step
 // does, then puts the springs back. The time step is timed as Simulation::step() and as
 // Simulation::advance(). The machine is noisy: compare builds interleaved, min of runs.
@@ -25,8 +25,9 @@ double seconds(std::chrono::steady_clock::time_point since) {
 } // namespace
 
 int main(int argc, char** argv) try {
-    if (argc < 2 || argc > 4) {
-        std::fprintf(stderr, "usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions]\n");
+    if (argc < 2 || argc > 5) {
+        std::fprintf(stderr, "usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions] "
+                             "[attraction]\n");
         return 2;
     }
     const int warm = argc > 2 ? std::atoi(argv[2]) : 500;
@@ -35,7 +36,8 @@ int main(int argc, char** argv) try {
     dem::LeesEdwardsBox box(d.xhi - d.xlo, d.yhi - d.ylo, 1e-4, 2.5e-3);
     box.setOrigin(d.xlo, d.ylo);
     box.setReference(0, d.xy, 0.0);
-    const dem::ContactParameters c;
+    dem::ContactParameters c;
+    if (argc > 4) c.attraction = std::atof(argv[4]);
     const dem::SimulationSettings settings;
     dem::Simulation sim(d.particles, box, c, settings);
     for (int s = 0; s < warm; ++s)
