@@ -27,8 +27,11 @@ struct NoCohesion {
     static constexpr bool enabled = false;
 };
 
-/// Eq. (fc), attractive shell d_ij <= r < l_c: kn (d_ij - r) up to r_m = (1+a) d_ij, then
-/// -kn (l_c - r) down to l_c = (1+2a) d_ij, zero beyond. Minimum -a kn d_ij at r_m. The shell
+/// Eq. (fc) whole, for a pair closer than l_c = (1+2a) d_ij: F_c = kn (d_ij - r) up to
+/// r_m = (1+a) d_ij, then -kn (l_c - r) up to l_c, zero beyond; minimum -a kn d_ij at r_m.
+/// Positive F_c repels; units kn d0. r_m lies halfway between d_ij and l_c, so the two branches
+/// are one expression, F_c = kn max(d_ij - r, r - l_c), with no branch to take: on contacts
+/// (r < d_ij) it is LinearRepulsion's kn (d_ij - r) to the bit. The shell d_ij <= r < l_c
 /// exerts no torque and carries no damping or friction.
 struct PiecewiseLinearCohesion {
     static constexpr bool enabled = true;
@@ -37,10 +40,9 @@ struct PiecewiseLinearCohesion {
     double one_plus_2a;
 
     VecD cutoff(VecD radsum) const { return one_plus_2a * radsum; }
-    /// Scalar conservative force F_c for d_ij <= r < l_c (negative: attraction).
-    VecD shellForce(VecD radsum, VecD r) const {
-        const VecD r_m = one_plus_a * radsum;
-        return simd::select(r < r_m, kn * (radsum - r), -kn * (one_plus_2a * radsum - r));
+    /// F_c / r (LAMMPS "ccel" form), given l_c = cutoff(radsum).
+    VecD forceOverR(VecD radsum, VecD r, VecD rinv, VecD cutoff) const {
+        return kn * simd::max(radsum - r, r - cutoff) * rinv;
     }
 };
 

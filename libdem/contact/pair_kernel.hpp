@@ -104,11 +104,12 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
             const Mask valid = static_cast<double>(s) < row_length;
             const Mask contact = valid & (rsq < radsum * radsum);
             [[maybe_unused]] Mask shell{};
+            [[maybe_unused]] VecD lc{};
             Mask active = contact;
             if constexpr (Cohesion::enabled) {
-                const VecD lc = law.cohesion.cutoff(radsum);
-                shell = valid & ~contact & (rsq < lc * lc);
-                active |= shell;
+                lc = law.cohesion.cutoff(radsum);
+                active = valid & (rsq < lc * lc);
+                shell = active & ~contact;
             }
             if (!simd::any(active)) {
                 // Nothing touches: the pairs that just separated forget their springs.
@@ -131,12 +132,22 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                 if (crosses_y) vr1 = vr1 - image_vx; // v - 0 is v, -0 included
             const VecD vr2 = I.vy - J.vy;
             const VecD vnnr = vr1 * dx + vr2 * dy;
-            const VecD elastic = law.normal.forceOverR(radsum, r, rinv);
+            // With attraction the shell lanes take the same path, with eq. (fc)'s force alone:
+            // their damping and friction are masked off (masked operations cost no more).
+            VecD elastic;
+            if constexpr (Cohesion::enabled)
+                elastic = law.cohesion.forceOverR(radsum, r, rinv, lc);
+            else
+                elastic = law.normal.forceOverR(radsum, r, rinv);
             [[maybe_unused]] VecD damp{};
             if constexpr (Damping::enabled) {
                 damp = law.damping.dampOverR(simd::load(eta_n + e), vnnr, rsqinv);
             }
-            const VecD ccel = Damping::enabled ? elastic - damp : elastic;
+            VecD ccel = elastic;
+            if constexpr (Damping::enabled && Cohesion::enabled)
+                ccel = select(contact, elastic - damp, elastic);
+            else if constexpr (Damping::enabled)
+                ccel = elastic - damp;
             VecD fcx = dx * ccel, fcy = dy * ccel;
             [[maybe_unused]] VecD fs1{}, fs2{};
             if constexpr (Friction::hasHistory) {
@@ -154,28 +165,23 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                 simd::store(hist_y + e, zeroUnless(contact, sy));
                 const VecD tor3 = rinv * (dx * fs2 - dy * fs1);
                 tq -= zeroUnless(contact, I.radius * tor3);
-                fcx = fcx + fs1;
-                fcy = fcy + fs2;
-            }
-            VecD pair_fx = zeroUnless(contact, fcx), pair_fy = zeroUnless(contact, fcy);
-            [[maybe_unused]] VecD shell_fx{}, shell_fy{};
-            // The shell (d_ij <= r < l_c) is narrow: most slots have no lane in it.
-            if constexpr (Cohesion::enabled)
-                if (simd::any(shell)) {
-                    const VecD shell_ccel = law.cohesion.shellForce(radsum, r) * rinv;
-                    shell_fx = zeroUnless(shell, dx * shell_ccel);
-                    shell_fy = zeroUnless(shell, dy * shell_ccel);
-                    pair_fx = select(shell, shell_fx, pair_fx);
-                    pair_fy = select(shell, shell_fy, pair_fy);
+                if constexpr (Cohesion::enabled) {
+                    fcx = select(contact, fcx + fs1, fcx);
+                    fcy = select(contact, fcy + fs2, fcy);
+                } else {
+                    fcx = fcx + fs1;
+                    fcy = fcy + fs2;
                 }
-            fx += pair_fx;
-            fy += pair_fy;
+            }
+            fx += zeroUnless(active, fcx);
+            fy += zeroUnless(active, fcy);
 
             if constexpr (Sample) {
                 acc.add(VirialPart::Repulsive, dx, dy, zeroUnless(contact, dx * elastic),
                         zeroUnless(contact, dy * elastic));
                 if constexpr (Cohesion::enabled)
-                    acc.add(VirialPart::Attractive, dx, dy, shell_fx, shell_fy);
+                    acc.add(VirialPart::Attractive, dx, dy, zeroUnless(shell, dx * elastic),
+                            zeroUnless(shell, dy * elastic));
                 if constexpr (Damping::enabled)
                     acc.add(VirialPart::Dissipative, dx, dy, zeroUnless(contact, -(dx * damp)),
                             zeroUnless(contact, -(dy * damp)));

@@ -81,6 +81,10 @@ struct VecD {
 [[gnu::always_inline]] inline VecD select(Mask m, VecD yes, VecD no) {
     return {m.lo ? yes.lo : no.lo, m.hi ? yes.hi : no.hi};
 }
+/// Lane-wise larger of a and b (vmaxpd; no NaN reaches it).
+[[gnu::always_inline]] inline VecD max(VecD a, VecD b) {
+    return {a.lo > b.lo ? a.lo : b.lo, a.hi > b.hi ? a.hi : b.hi};
+}
 [[gnu::always_inline]] inline VecD zeroUnless(Mask m, VecD v) {
     return {m.lo ? v.lo : Reg{}, m.hi ? v.hi : Reg{}};
 }

@@ -184,8 +184,9 @@ TEST(UnitTwoDiskForce, NormalDampingActsOnContactsOnly) {
     }
 }
 
-// Guards that the attractive shell carries no friction: sliding and spinning disks get no torque.
-TEST(UnitTwoDiskForce, AttractiveShellExertsNoTorque) {
+// Guards that the attractive shell carries no friction: sliding and spinning disks get no torque
+// and no tangential force, only eq. (fc) along n_ij.
+TEST(UnitTwoDiskForce, AttractiveShellExertsNoTorqueOrTangentialForce) {
     const double a = 0.05;
     PairVelocities v;
     v.vxi = 0.4 * kNy; // tangential sliding
@@ -200,6 +201,12 @@ TEST(UnitTwoDiskForce, AttractiveShellExertsNoTorque) {
         ASSERT_LT(sim.particles().fx[0], 0.0) << "pair left the shell at step " << s;
         EXPECT_EQ(sim.particles().torque[0], 0.0);
         EXPECT_EQ(sim.particles().torque[1], 0.0);
+        const Geometry g = geometryOf(sim);
+        const dem::Particles& p = sim.particles();
+        const double tangential = (p.fy[0] * g.dx - p.fx[0] * g.dy) / g.r;
+        const double fc = analyticFc(g.r, kDij, a);
+        EXPECT_LE(std::fabs(tangential), 1e-14 * std::fabs(fc)) << "step " << s;
+        EXPECT_TRUE(demtest::closeRel(measuredNormalForce(sim), fc, 1e-10)) << "step " << s;
     }
 }
 
