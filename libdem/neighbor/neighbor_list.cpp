@@ -93,10 +93,16 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
 
     const double wx = box.lx() / ncx;
     const double wy = box.ly() / ncy;
+    // c mod count, for the few periods a cell index is ever off by (no integer division).
+    auto wrapCell = [](int c, int count) {
+        while (c >= count)
+            c -= count;
+        while (c < 0)
+            c += count;
+        return c;
+    };
     auto cellX = [&](double x) {
-        int c = static_cast<int>(std::floor((x - box.xlo()) / wx));
-        c %= ncx;
-        return c < 0 ? c + ncx : c;
+        return wrapCell(static_cast<int>(std::floor((x - box.xlo()) / wx)), ncx);
     };
     auto cellY = [&](double y) {
         return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / wy)), 0, ncy - 1);
@@ -104,69 +110,101 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
 
     // Counting sort of particles into cells (row-major, each cell in ascending storage index); the
     // sorted members are the kernel order.
-    std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(ncx) * ncy + 1, 0);
-    std::vector<int> cell_of(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::uint32_t>& cell_start = scratch_.cell_start;
+    std::vector<int>& cell_of = scratch_.cell_of;
+    std::vector<std::uint32_t>& contacts = scratch_.contacts;
+    cell_start.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
+    cell_of.resize(n);
+    contacts.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
         cell_of[i] = cellY(p.y[i]) * ncx + cellX(p.x[i]);
+    for (std::size_t i = 0; i < n; ++i)
         ++cell_start[cell_of[i] + 1];
-    }
     for (std::size_t c = 0; c + 1 < cell_start.size(); ++c)
         cell_start[c + 1] += cell_start[c];
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    std::vector<std::uint32_t>& fill = scratch_.fill;
+    fill.assign(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
         order_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-        const std::uint32_t i = order_[k];
-        std::vector<Candidate>& row = rows[k];
-        row.clear();
-        const int cyi = cellY(p.y[i]);
-        for (int drow = -1; drow <= 1; ++drow) {
-            int cy = cyi + drow;
-            double x_center = p.x[i] - box.xlo();
-            // The row across the y boundary is the image row, slid by the offset.
-            if (cy < 0) {
-                cy += ncy;
-                x_center += box.offset();
-            } else if (cy >= ncy) {
-                cy -= ncy;
-                x_center -= box.offset();
-            }
-            const int c0 = static_cast<int>(std::floor((x_center - range) / wx));
-            const int c1 = static_cast<int>(std::floor((x_center + range) / wx));
-            for (int c = c0; c <= c1; ++c) {
-                int cx = c % ncx;
-                if (cx < 0) cx += ncx;
-                const int cell = cy * ncx + cx;
-                for (std::uint32_t m = cell_start[cell]; m < cell_start[cell + 1]; ++m) {
-                    const std::uint32_t j = order_[m];
-                    if (j != i) accept(i, j, row);
+#pragma omp parallel
+    {
+        // Every particle of the stencil is written as a candidate and kept when it lies within
+        // its pair's listing distance: no branch to mispredict (about a third are kept).
+        std::vector<Candidate> stencil(64);
+#pragma omp for schedule(static)
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::uint32_t i = order_[k];
+            std::vector<Candidate>& row = rows[k];
+            std::size_t kept = 0;
+            const double xi = p.x[i], yi = p.y[i], radius_i = p.radius[i];
+            const int cyi = cellY(p.y[i]);
+            for (int drow = -1; drow <= 1; ++drow) {
+                int cy = cyi + drow;
+                double x_center = p.x[i] - box.xlo();
+                // The row across the y boundary is the image row, slid by the offset.
+                if (cy < 0) {
+                    cy += ncy;
+                    x_center += box.offset();
+                } else if (cy >= ncy) {
+                    cy -= ncy;
+                    x_center -= box.offset();
+                }
+                const int c0 = static_cast<int>(std::floor((x_center - range) / wx));
+                const int c1 = static_cast<int>(std::floor((x_center + range) / wx));
+                for (int c = c0; c <= c1; ++c) {
+                    const int cell = cy * ncx + wrapCell(c, ncx);
+                    const std::uint32_t first = cell_start[cell], last = cell_start[cell + 1];
+                    if (kept + (last - first) > stencil.size())
+                        stencil.resize(2 * (kept + last - first));
+                    for (std::uint32_t m = first; m < last; ++m) {
+                        const std::uint32_t j = order_[m];
+                        const Separation sep = box.separation(xi, yi, p.x[j], p.y[j]);
+                        const double rsq = sep.dx * sep.dx + sep.dy * sep.dy;
+                        const double pair_range = pairListRange(radius_i, p.radius[j]);
+                        stencil[kept] = {std::sqrt(rsq) - (pair_range - skin_), p.id[j], j};
+                        kept += (j != i) & (rsq < pair_range * pair_range);
+                    }
                 }
             }
+            row.assign(stencil.begin(), stencil.begin() + static_cast<long>(kept));
+            finish(row);
+            std::uint32_t touching = 0;
+            for (const Candidate& c : row)
+                touching += c.gap < 0.0;
+            contacts[k] = touching;
         }
-        finish(row);
     }
+    sortWindowsByLoad(rows);
+}
 
+void NeighborList::sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows) {
     // Within windows of consecutive kernel positions (still spatially compact), order particles by
     // their number of contacts, so that the lanes of a block run out of contacts at about the same
     // slot. A function of the positions alone (stable sort of the cell order).
     constexpr std::size_t kWindow = 8 * kLanes;
-    std::vector<std::uint32_t> by_load(n), contacts(n, 0);
-    for (std::size_t k = 0; k < n; ++k) {
-        by_load[k] = static_cast<std::uint32_t>(k);
-        for (const Candidate& c : rows[k])
-            contacts[k] += c.gap < 0.0;
-    }
-    for (std::size_t w = 0; w < n; w += kWindow)
+    const std::size_t n = rows.size();
+    const std::vector<std::uint32_t>& contacts = scratch_.contacts;
+    std::vector<std::uint32_t>& by_load = scratch_.by_load;
+    std::vector<std::uint32_t>& sorted_order = scratch_.sorted_order;
+    std::vector<std::vector<Candidate>>& sorted_rows = scratch_.sorted_rows;
+    by_load.resize(n);
+    sorted_order.resize(n);
+    sorted_rows.resize(n);
+    const std::size_t windows = (n + kWindow - 1) / kWindow;
+#pragma omp parallel for schedule(static)
+    for (std::size_t w = 0; w < windows; ++w) {
+        const std::size_t begin = w * kWindow, end = std::min(n, begin + kWindow);
+        for (std::size_t k = begin; k < end; ++k)
+            by_load[k] = static_cast<std::uint32_t>(k);
         std::stable_sort(
-            by_load.begin() + w, by_load.begin() + std::min(n, w + kWindow),
+            by_load.begin() + static_cast<long>(begin), by_load.begin() + static_cast<long>(end),
             [&](std::uint32_t a, std::uint32_t b) { return contacts[a] < contacts[b]; });
-    std::vector<std::uint32_t> sorted_order(n);
-    std::vector<std::vector<Candidate>> sorted_rows(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        sorted_order[k] = order_[by_load[k]];
-        sorted_rows[k].swap(rows[by_load[k]]);
+        for (std::size_t k = begin; k < end; ++k) {
+            sorted_order[k] = order_[by_load[k]];
+            sorted_rows[k].swap(rows[by_load[k]]); // a window's rows stay in the window
+        }
     }
     order_.swap(sorted_order);
     rows.swap(sorted_rows);
@@ -270,7 +308,8 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
 std::vector<std::uint32_t> NeighborList::renumberToKernelOrder() {
     const std::size_t n = position_.size();
     std::vector<std::uint32_t> old_of(order_.begin(), order_.begin() + static_cast<long>(n));
-    std::vector<double> scratch(n);
+    std::vector<double>& scratch = scratch_.renumbered;
+    scratch.resize(n);
     for (std::vector<double>* v : {&ref_x_, &ref_y_, &build_x_, &build_y_}) {
         for (std::size_t k = 0; k < n; ++k)
             scratch[k] = (*v)[old_of[k]];

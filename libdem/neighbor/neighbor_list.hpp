@@ -153,6 +153,8 @@ private:
     };
     void collectRows(const Particles& p, const LeesEdwardsBox& box,
                      std::vector<std::vector<Candidate>>& rows);
+    /// Within windows of kernel positions, order particles by contact count (see collectRows).
+    void sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows);
 
     double max_range_;
     double skin_;
@@ -168,6 +170,14 @@ private:
     bool skip_unreachable_ = true;
     std::size_t entry_count_ = 0;
     std::vector<std::vector<Candidate>> rows_; ///< build scratch, kept for its capacity
+    /// More build scratch, kept for its capacity (a build allocates nothing once warm).
+    struct BuildScratch {
+        std::vector<std::uint32_t> cell_start, fill, by_load, contacts, sorted_order;
+        std::vector<int> cell_of;
+        std::vector<std::vector<Candidate>> sorted_rows;
+        std::vector<double> renumbered;
+    };
+    BuildScratch scratch_;
     struct CarriedSpring {
         std::uint32_t j;
         double sx, sy;

@@ -39,14 +39,16 @@ public:
     /// Follow a renumbering of the particles: entry k becomes the old entry old_of[k].
     void renumber(const std::vector<std::uint32_t>& old_of) {
         if (per_particle_.size() != old_of.size()) return; // nothing sampled yet
-        std::vector<VirialAccumulator> out(old_of.size());
+        renumbered_.resize(old_of.size());                 // kept for its capacity
+#pragma omp parallel for schedule(static)
         for (std::size_t k = 0; k < old_of.size(); ++k)
-            out[k] = per_particle_[old_of[k]];
-        per_particle_.swap(out);
+            renumbered_[k] = per_particle_[old_of[k]];
+        per_particle_.swap(renumbered_);
     }
 
 private:
     std::vector<VirialAccumulator> per_particle_;
+    std::vector<VirialAccumulator> renumbered_;
 };
 
 } // namespace dem

@@ -69,8 +69,19 @@ void takeDynamicState(const simd::ParticleRecord& r, Particles& p, std::size_t i
 /// dst[m] = src[index[m]].
 void gather(const Particles& src, const std::vector<std::uint32_t>& index, Particles& dst) {
     dst.resize(index.size());
+#pragma omp parallel for schedule(static)
     for (std::size_t m = 0; m < index.size(); ++m)
         copyParticle(src, index[m], dst, m);
+}
+
+/// v[m] becomes v[old_of[m]], through `scratch` (both keep their capacity).
+void permute(std::vector<double>& v, const std::vector<std::uint32_t>& old_of,
+             std::vector<double>& scratch) {
+    scratch.resize(v.size());
+#pragma omp parallel for schedule(static)
+    for (std::size_t m = 0; m < old_of.size(); ++m)
+        scratch[m] = v[old_of[m]];
+    v.swap(scratch);
 }
 
 /// dst[index[m]] = src[m] (the inverse of gather).
@@ -110,19 +121,19 @@ void Simulation::adoptKernelOrder() {
     for (std::size_t k = 0; k < old_of.size() && identity; ++k)
         identity = old_of[k] == k;
     if (!identity) {
-        Particles renumbered;
-        gather(particles_, old_of, renumbered);
-        particles_ = std::move(renumbered);
-        KickFactors k = kick_factors_;
-        std::vector<std::uint32_t> new_of(old_of.size());
-        for (std::size_t m = 0; m < old_of.size(); ++m) {
-            k.velocity[m] = kick_factors_.velocity[old_of[m]];
-            k.spin[m] = kick_factors_.spin[old_of[m]];
+        // Through buffers kept for their capacity: a build allocates nothing once warm.
+        gather(particles_, old_of, renumbered_);
+        std::swap(particles_, renumbered_);
+        permute(kick_factors_.velocity, old_of, renumbered_doubles_);
+        permute(kick_factors_.spin, old_of, renumbered_doubles_);
+        std::vector<std::uint32_t>& new_of = renumbered_indices_;
+        new_of.resize(old_of.size());
+#pragma omp parallel for schedule(static)
+        for (std::size_t m = 0; m < old_of.size(); ++m)
             new_of[old_of[m]] = static_cast<std::uint32_t>(m);
-        }
-        kick_factors_ = std::move(k);
-        for (std::uint32_t& i : by_id_)
-            i = new_of[i];
+#pragma omp parallel for schedule(static)
+        for (std::size_t m = 0; m < by_id_.size(); ++m)
+            by_id_[m] = new_of[by_id_[m]];
         virials_.renumber(old_of);
     }
     gatherRecords(particles_, list_, records_);

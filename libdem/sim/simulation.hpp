@@ -136,6 +136,10 @@ private:
     /// over the particles instead of two), or set-up and sampled steps before they look at the
     /// state. particles() hands out the state with it applied.
     bool half_kick_pending_ = false;
+    /// Renumbering scratch (adoptKernelOrder), kept for its capacity.
+    Particles renumbered_;
+    std::vector<double> renumbered_doubles_;
+    std::vector<std::uint32_t> renumbered_indices_;
     ParticleVirials virials_;
     FlowProfile profile_;
     Observables observables_;
