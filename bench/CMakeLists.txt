@@ -3,3 +3,8 @@ target_link_libraries(dem-bench-accuracy PRIVATE dem)
 
 add_executable(dem-bench-kernel kernel/kernel_bench.cpp)
 target_link_libraries(dem-bench-kernel PRIVATE dem)
+
+add_executable(dem-bench-machine machine/machine_probe.cpp)
+target_compile_options(dem-bench-machine PRIVATE -fno-math-errno)
+find_package(Threads REQUIRED)
+target_link_libraries(dem-bench-machine PRIVATE Threads::Threads)

@@ -67,6 +67,12 @@ def demsim(sim, data, rate, steps, threads, attraction, work, extra=()):
     return loop, wall
 
 
+def machine_probe(build):
+    """What the machine gives two threads now (bench/machine): vector and scalar speed-ups, line round trip."""
+    out, _ = run([os.path.join(build, "bench", "dem-bench-machine")])
+    return {key: float(value) for key, value in (line.split() for line in out.split("\n") if line.strip())}
+
+
 def tile(src, dst, k):
     """A k x k tiling of a relaxed periodic configuration (zero tilt) as a new data file."""
     with open(src) as f:
@@ -111,6 +117,16 @@ displacement check, wrap and the kernel's records.
 """
 
 
+def two_over_one(rows, key):
+    """Two threads' rate over one thread's, per case of the table (rows come in pairs)."""
+    return [b[key] / a[key] for a, b in zip(rows[0::2], rows[1::2]) if a["threads"] == 1 and b["threads"] == 2]
+
+
+def median(values):
+    v = sorted(values)
+    return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
+
+
 def targets_section(rows, scaling):
     """How the measured rows stand against the targets of the performance issue."""
     def find(phi, rate, a, threads):
@@ -122,8 +138,11 @@ def targets_section(rows, scaling):
     if one:
         lines.append(f"- single thread, dry, phi 0.80: {one['ours_loop'] / one['lmp_loop']:.2f} x LAMMPS (target 4, aim 6)")
     if one and two:
-        lines.append(f"- two threads over one: {two['ours_loop'] / one['ours_loop']:.2f} (target 1.7, aim 1.9); LAMMPS's two "
-                     f"ranks: {two['lmp_loop'] / one['lmp_loop']:.2f}")
+        ours, theirs = two_over_one(rows, "ours_loop"), two_over_one(rows, "lmp_loop")
+        lines.append(f"- two threads over one, dry, phi 0.80, rate 1e-4: {two['ours_loop'] / one['ours_loop']:.2f} "
+                     f"(target 1.7, aim 1.9); LAMMPS's two ranks: {two['lmp_loop'] / one['lmp_loop']:.2f}; over all "
+                     f"{len(ours)} cases: median {median(ours):.2f}, {min(ours):.2f} to {max(ours):.2f} (LAMMPS: median "
+                     f"{median(theirs):.2f}, {min(theirs):.2f} to {max(theirs):.2f})")
     if one and coh:
         lines.append(f"- cohesive (a = 1e-3) over dry: {coh['ours_loop'] / one['ours_loop']:.2f} (target >= 0.9)")
     if len(scaling) > 1:
@@ -165,22 +184,27 @@ def main():
     cases = [(phi, rate, a) for phi in (0.80, 0.75) for rate in (1e-4, 1e-3) for a in (0.0, 1e-3)]
     if args.quick:
         cases = cases[:2]
+    probes = [machine_probe(build)]
     for phi, rate, a in cases:
-        for threads in (1, 2):
-            lmp_loop, lmp_wall, ours_loop, ours_wall = [], [], [], []
-            for _ in range(reps):  # interleaved: LAMMPS, dem-sim, LAMMPS, dem-sim, ...
+        times = {threads: dict(lmp_loop=[], lmp_wall=[], ours_loop=[], ours_wall=[]) for threads in (1, 2)}
+        # Interleaved: LAMMPS and dem-sim, one thread and two, in every repetition, so that both
+        # codes and both thread counts see the machine in the same states.
+        for _ in range(reps):
+            for threads in (1, 2):
                 l, w = lammps(data[phi], rate, steps, threads)
-                lmp_loop.append(l)
-                lmp_wall.append(w)
+                times[threads]["lmp_loop"].append(l)
+                times[threads]["lmp_wall"].append(w)
                 l, w = demsim(sim, data[phi], rate, steps, threads, a, work)
-                ours_loop.append(l)
-                ours_wall.append(w)
-            ps = lambda t: n * steps / min(t)
-            rows.append(dict(phi=phi, rate=rate, a=a, threads=threads, lmp_loop=ps(lmp_loop), ours_loop=ps(ours_loop),
-                             lmp_wall=ps(lmp_wall), ours_wall=ps(ours_wall)))
+                times[threads]["ours_loop"].append(l)
+                times[threads]["ours_wall"].append(w)
+        ps = lambda t: n * steps / min(t)
+        for threads in (1, 2):
+            rows.append(dict(phi=phi, rate=rate, a=a, threads=threads,
+                             **{key: ps(value) for key, value in times[threads].items()}))
             r = rows[-1]
             print(f"phi {phi} rate {rate:g} a {a:g} threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, "
                   f"dem-sim {r['ours_loop']:.3g} ps/s, ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
+    probes.append(machine_probe(build))
 
     # A configuration LAMMPS prepared itself (../shared/peers/lammps-shear2d.in, 20000 relaxation
     # steps): particles in LAMMPS's random creation order, as a user's data file may be.
@@ -195,13 +219,15 @@ def main():
         run(["lmp", "-in", prep_in, "-var", "N", str(n), "-var", "phi", "0.80", "-var", "rate", "1e-4", "-var",
              "relax", "20000", "-var", "steps", "0", "-var", "seed", "7", "-log", "none"])
     lammps_rows = []
+    times = {threads: dict(lmp_loop=[], ours_loop=[]) for threads in (1, 2)}
+    for _ in range(reps):
+        for threads in (1, 2):
+            times[threads]["lmp_loop"].append(lammps(lammps_data, 1e-4, steps, threads)[0])
+            times[threads]["ours_loop"].append(demsim(sim, lammps_data, 1e-4, steps, threads, 0.0, work)[0])
     for threads in (1, 2):
-        lmp_loop, ours_loop = [], []
-        for _ in range(reps):
-            lmp_loop.append(lammps(lammps_data, 1e-4, steps, threads)[0])
-            ours_loop.append(demsim(sim, lammps_data, 1e-4, steps, threads, 0.0, work)[0])
         ps = lambda t: n * steps / min(t)
-        lammps_rows.append(dict(threads=threads, lmp_loop=ps(lmp_loop), ours_loop=ps(ours_loop)))
+        lammps_rows.append(dict(threads=threads, lmp_loop=ps(times[threads]["lmp_loop"]),
+                                ours_loop=ps(times[threads]["ours_loop"])))
         r = lammps_rows[-1]
         print(f"LAMMPS-prepared, threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, dem-sim {r['ours_loop']:.3g} ps/s, "
               f"ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
@@ -298,6 +324,15 @@ is the whole command. These machines are noisy: compare within a row.
                     f"{r['ours_loop'] / r['lmp_loop']:.2f} | {r['lmp_wall']:.3g} | {r['ours_wall']:.3g} | "
                     f"{r['ours_wall'] / r['lmp_wall']:.2f} |\n")
         f.write("\nLAMMPS has no attraction: rows with a = 1e-3 compare cohesive dem-sim with dry LAMMPS on the same file.\n\n")
+        f.write("What the machine gave two threads (`dem-bench-machine`, before and after the table): a compute-bound\n"
+                "AVX-512 loop ran " + " and ".join(f"{p['vector_speedup']:.2f}" for p in probes) +
+                " times as fast on two threads as on one, a latency-bound scalar loop " +
+                " and ".join(f"{p['scalar_speedup']:.2f}" for p in probes) + ", and a cache line took " +
+                " and ".join(f"{p['line_round_trip_ns']:.0f}" for p in probes) + " ns to go to the other\n"
+                "thread and back. The two vCPUs of this shared VM are not always two whole cores: when they are\n"
+                "not, both codes' two-thread rows suffer (LAMMPS's less, its scalar loop leaves more of a core\n"
+                "idle). The two thread counts are interleaved in every repetition, so each row pair saw the\n"
+                "same machine.\n\n")
         f.write("## From a configuration LAMMPS prepared (dry, phi = 0.80, rate 1e-4)\n\n"
                 "`../shared/peers/lammps-shear2d.in` with 20000 relaxation steps, then `write_data`: the particles are\n"
                 "in LAMMPS's random creation order (the configurations above are numbered in spatial order by\n"

@@ -323,9 +323,14 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     const std::size_t n = particles_.size();
     const std::size_t blocks = list_.blockCount();
     const double drag = settings_.drag;
+    if (seam_records_.size() < static_cast<std::size_t>(capacity))
+        seam_records_.resize(static_cast<std::size_t>(capacity));
+    const bool seams_current =
+        seams_build_ == list_.buildCount() && seams_team_ == capacity; // as the team found them
     TeamSteps run;
     double team_approach = list_.approach();
     LeesEdwardsBox team_box = box_;
+    int team_size = capacity;
 #pragma omp parallel num_threads(capacity)
     {
         const int t = omp_get_thread_num();
@@ -336,6 +341,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         // reads first, and only the particles along the two seams cross to the other threads.
         const parallel::Range mine = parallel::blockParticles(n, t, team, simd::kLanes);
         const parallel::Range my_blocks = parallel::staticRange(blocks, t, team);
+        std::vector<std::uint32_t>& remote = seam_records_[static_cast<std::size_t>(t)];
+        if (!seams_current) listSeamRecords(my_blocks, mine, remote);
         LeesEdwardsBox box = box_; // every thread advances its own copy alike
         double approach = list_.approach();
         bool pending_half_kick = half_kick_pending_;
@@ -354,6 +361,11 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             // The same decision on every thread: they leave the loop together.
             if (!all.finite || list_.needsRebuildAfter(all.max_displacement_sq, box)) break;
             approach = std::max(approach, list_.approachBound(all.max_displacement_sq, box));
+            // The other threads' records this thread's blocks read have just been written on
+            // their cores: asked for all at once, they cross together rather than one miss at
+            // a time as the kernel reaches them.
+            for (const std::uint32_t j : remote)
+                __builtin_prefetch(&records_[j], 0, 3);
             force_field_.computeBlocks(records_, particles_, box, list_, nullptr, true,
                                        my_blocks.begin, my_blocks.end, approach);
             if (drag > 0.0)
@@ -364,6 +376,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             barrier.arriveAndWait(t); // no kernel reads a record the next drift pass moves
         }
         if (t == 0) {
+            team_size = team;
             team_box = box;
             team_approach = approach;
             run.completed = done;
@@ -373,12 +386,28 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     }
     box_ = team_box;
     list_.recordApproach(team_approach);
+    seams_build_ = list_.buildCount();
+    seams_team_ = team_size;
     if (run.completed > 0 || run.interrupted) {
         soa_current_ = false;
         // The interrupted step's drift took the owed half-kick; finishStep() owes the next.
         half_kick_pending_ = !run.interrupted;
     }
     return run;
+}
+
+void Simulation::listSeamRecords(parallel::Range blocks, parallel::Range own,
+                                 std::vector<std::uint32_t>& remote) const {
+    remote.clear();
+    const std::uint32_t* neighbor = list_.slotNeighbors();
+    for (std::size_t b = blocks.begin; b < blocks.end; ++b) {
+        const std::size_t first = list_.blockStart(b);
+        const std::size_t entries = std::size_t{list_.blockSlots(b)} * simd::kLanes;
+        for (std::size_t e = first; e < first + entries; ++e)
+            if (neighbor[e] < own.begin || neighbor[e] >= own.end) remote.push_back(neighbor[e]);
+    }
+    std::sort(remote.begin(), remote.end());
+    remote.erase(std::unique(remote.begin(), remote.end()), remote.end());
 }
 
 void Simulation::checkFinite() const {

@@ -8,6 +8,7 @@
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/observe/observables.hpp"
 #include "libdem/observe/virial_sample.hpp"
+#include "libdem/parallel/team.hpp"
 #include "libdem/params/model_parameters.hpp"
 #include "libdem/state/particles.hpp"
 
@@ -105,6 +106,9 @@ private:
     };
     /// Up to `steps` unsampled steps inside one parallel region, until the list must be rebuilt.
     TeamSteps runTeamSteps(std::int64_t steps);
+    /// The particles outside `own` that the list's `blocks` read (a thread's seams), sorted.
+    void listSeamRecords(parallel::Range blocks, parallel::Range own,
+                         std::vector<std::uint32_t>& remote) const;
     /// Before using particles_: take over what a caller changed through particles().
     void absorbChanges();
     /// After changing particles_: particles() must be refreshed.
@@ -140,6 +144,11 @@ private:
     Particles renumbered_;
     std::vector<double> renumbered_doubles_;
     std::vector<std::uint32_t> renumbered_indices_;
+    /// Per thread of the last team: the other threads' particles its blocks read, for the list
+    /// of build seams_build_ split over seams_team_ threads.
+    std::vector<std::vector<std::uint32_t>> seam_records_;
+    std::int64_t seams_build_ = -1;
+    int seams_team_ = 0;
     ParticleVirials virials_;
     FlowProfile profile_;
     Observables observables_;
