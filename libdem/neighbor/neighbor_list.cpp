@@ -1,5 +1,7 @@
 #include "libdem/neighbor/neighbor_list.hpp"
 
+#include "libdem/neighbor/hilbert_curve.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -108,8 +110,9 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / wy)), 0, ncy - 1);
     };
 
-    // Counting sort of particles into cells (row-major, each cell in ascending storage index); the
-    // sorted members are the kernel order.
+    // Counting sort of particles into cells, the cells along a Hilbert curve (each cell in
+    // ascending storage index); the sorted members are the kernel order.
+    const std::vector<std::uint32_t>& rank = hilbertRanks(ncx, ncy);
     std::vector<std::uint32_t>& cell_start = scratch_.cell_start;
     std::vector<int>& cell_of = scratch_.cell_of;
     std::vector<std::uint32_t>& contacts = scratch_.contacts;
@@ -118,7 +121,7 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
     contacts.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
-        cell_of[i] = cellY(p.y[i]) * ncx + cellX(p.x[i]);
+        cell_of[i] = static_cast<int>(rank[cellY(p.y[i]) * ncx + cellX(p.x[i])]);
     for (std::size_t i = 0; i < n; ++i)
         ++cell_start[cell_of[i] + 1];
     for (std::size_t c = 0; c + 1 < cell_start.size(); ++c)
@@ -154,7 +157,7 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
                 const int c0 = static_cast<int>(std::floor((x_center - range) / wx));
                 const int c1 = static_cast<int>(std::floor((x_center + range) / wx));
                 for (int c = c0; c <= c1; ++c) {
-                    const int cell = cy * ncx + wrapCell(c, ncx);
+                    const std::uint32_t cell = rank[cy * ncx + wrapCell(c, ncx)];
                     const std::uint32_t first = cell_start[cell], last = cell_start[cell + 1];
                     if (kept + (last - first) > stencil.size())
                         stencil.resize(2 * (kept + last - first));
@@ -177,6 +180,33 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         }
     }
     sortWindowsByLoad(rows);
+}
+
+const std::vector<std::uint32_t>& NeighborList::hilbertRanks(int ncx, int ncy) {
+    if (scratch_.rank_ncx == ncx && scratch_.rank_ncy == ncy) return scratch_.cell_rank;
+    std::uint32_t side = 1;
+    while (side < static_cast<std::uint32_t>(std::max(ncx, ncy)))
+        side *= 2;
+    const std::size_t cells = static_cast<std::size_t>(ncx) * ncy;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> along(cells);
+    for (int cy = 0; cy < ncy; ++cy)
+        for (int cx = 0; cx < ncx; ++cx) {
+            const std::uint32_t c = static_cast<std::uint32_t>(cy * ncx + cx);
+            // x and y swapped: the first half of the curve is the bottom half of the box, so
+            // that two threads meet along the middle and along the sheared boundary, as rows do,
+            // and the Lees-Edwards images do not reach across a seam (the other orientation made
+            // two threads 12 % slower at N = 8192).
+            along[c] = {
+                hilbertIndex(side, static_cast<std::uint32_t>(cy), static_cast<std::uint32_t>(cx)),
+                c};
+        }
+    std::sort(along.begin(), along.end());
+    scratch_.cell_rank.resize(cells);
+    for (std::size_t r = 0; r < cells; ++r)
+        scratch_.cell_rank[along[r].second] = static_cast<std::uint32_t>(r);
+    scratch_.rank_ncx = ncx;
+    scratch_.rank_ncy = ncy;
+    return scratch_.cell_rank;
 }
 
 void NeighborList::sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows) {

@@ -1,8 +1,9 @@
 #pragma once
 // Full Verlet list (each pair stored from both sides) built from a Lees-Edwards-aware cell list,
 // laid out for the SIMD pair kernel:
-//  - kernel order: particles are visited in cell order (rows of cells, bottom to top), so blocks of
-//    kLanes consecutive particles are spatial neighbours whatever the storage (id) order;
+//  - kernel order: particles are visited in cell order (the cells along a Hilbert curve whose
+//    first half is the bottom half of the box), so blocks of kLanes consecutive particles are
+//    spatial neighbours whatever the storage (id) order, and so are the particles a block reads;
 //  - slot-major rows: entry (block b, slot s, lane l) is the s-th neighbour of the block's l-th
 //    particle, so one slot of a block is kLanes consecutive indices and kLanes springs;
 //  - each row is sorted closest first relative to the pair's interaction range (r - l_ij at
@@ -153,6 +154,8 @@ private:
     };
     void collectRows(const Particles& p, const LeesEdwardsBox& box,
                      std::vector<std::vector<Candidate>>& rows);
+    /// The cells of an ncx x ncy grid ranked along a Hilbert curve (cached for the grid).
+    const std::vector<std::uint32_t>& hilbertRanks(int ncx, int ncy);
     /// Within windows of kernel positions, order particles by contact count (see collectRows).
     void sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows);
 
@@ -176,6 +179,8 @@ private:
         std::vector<int> cell_of;
         std::vector<std::vector<Candidate>> sorted_rows;
         std::vector<double> renumbered;
+        std::vector<std::uint32_t> cell_rank; ///< cell (row-major) -> position along the curve
+        int rank_ncx = 0, rank_ncy = 0;       ///< the grid cell_rank is for
     };
     BuildScratch scratch_;
     struct CarriedSpring {

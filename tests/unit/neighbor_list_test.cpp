@@ -1,8 +1,10 @@
 // Verlet list on a sheared (Lees-Edwards) box: exact pair set against brute force, row order (by
-// separation beyond the pair's range), symmetry, the rebuild criterion, and the tangential history carried over rebuilds.
+// separation beyond the pair's range), symmetry, the rebuild criterion, and the tangential history
+// carried over rebuilds.
 #include "dem_test_support.hpp"
 
 #include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/neighbor/hilbert_curve.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/state/particles.hpp"
 
@@ -159,6 +161,28 @@ void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& b
 
 // Guards the cell-list build against brute force: sheared boxes, offsets near 0 and near Lx,
 // zero and non-zero origins, rectangular boxes, and the all-pairs path of a small box.
+// Guards the cell order's curve: every cell of the grid once, each step to an adjacent cell, the
+// first half in x < side / 2.
+TEST(UnitNeighborList, HilbertCurveVisitsEveryCellOnceInUnitSteps) {
+    for (std::uint32_t side : {1u, 2u, 4u, 16u}) {
+        std::vector<int> x_of(side * side, -1), y_of(side * side, -1);
+        for (std::uint32_t y = 0; y < side; ++y)
+            for (std::uint32_t x = 0; x < side; ++x) {
+                const std::uint64_t d = dem::hilbertIndex(side, x, y);
+                ASSERT_LT(d, std::uint64_t{side} * side) << "side " << side;
+                ASSERT_EQ(x_of[d], -1) << "two cells at position " << d << ", side " << side;
+                x_of[d] = static_cast<int>(x);
+                y_of[d] = static_cast<int>(y);
+                if (side > 1) {
+                    EXPECT_EQ(d < side * side / 2, x < side / 2) << x << ", " << y;
+                }
+            }
+        for (std::size_t d = 1; d < x_of.size(); ++d)
+            EXPECT_EQ(std::abs(x_of[d] - x_of[d - 1]) + std::abs(y_of[d] - y_of[d - 1]), 1)
+                << "step " << d << " of side " << side;
+    }
+}
+
 TEST(UnitNeighborList, MatchesBruteForceOnShearedBoxes) {
     const std::vector<BoxSpec> boxes = {
         {23.7, 19.3, 0.0, 0.0},    // 12 x 10 cells
