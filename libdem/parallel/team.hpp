@@ -5,9 +5,12 @@
 // EPYC VM, where a line takes 250 ns to cross), which at N = 8192 was a tenth of a step.
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -34,6 +37,86 @@ inline Range blockParticles(std::size_t count, int t, int team, std::size_t bloc
     const Range blocks = staticRange((count + block - 1) / block, t, team);
     return {std::min(count, blocks.begin * block), std::min(count, blocks.end * block)};
 }
+
+/// The particles of blocks [blocks.begin, blocks.end) of `block` particles, of `count`.
+inline Range particlesOfBlocks(Range blocks, std::size_t count, std::size_t block) {
+    return {std::min(count, blocks.begin * block), std::min(count, blocks.end * block)};
+}
+
+inline bool operator==(Range a, Range b) {
+    return a.begin == b.begin && a.end == b.end;
+}
+
+/// Each thread's share of the work as a fraction, turned into contiguous ranges of items, and
+/// moved towards the threads' measured speeds: on a shared machine one core may run slower than
+/// the other for a while (a neighbour's load, a lower clock), and a static split then makes the
+/// fast thread wait at every barrier. Every thread of a team holds an identical copy and updates
+/// it with identical inputs, so all agree on the ranges without exchanging them.
+class ThreadShares {
+public:
+    /// `fractions`: one per thread, positive (normalised here); empty: equal shares.
+    ThreadShares(int team, std::vector<double> fractions) : fractions_(std::move(fractions)) {
+        if (fractions_.size() != static_cast<std::size_t>(team))
+            fractions_.assign(static_cast<std::size_t>(team), 1.0);
+        normalise();
+    }
+    const std::vector<double>& fractions() const { return fractions_; }
+
+    /// Thread t's items of `count`: [round(count F_t), round(count F_{t+1})), F the running sum.
+    Range items(std::size_t count, int t) const {
+        return {boundary(count, t), boundary(count, t + 1)};
+    }
+
+    /// After the threads were busy `busy[u]` seconds on their items of `count`: when the slowest
+    /// took more than kTolerance longer than the fastest, move each share halfway towards the
+    /// thread's speed (items per second). Returns whether any thread's items changed.
+    bool rebalance(const std::vector<double>& busy, std::size_t count) {
+        double slowest = 0.0, fastest = 1e300;
+        for (double b : busy) {
+            slowest = std::max(slowest, b);
+            fastest = std::min(fastest, b);
+        }
+        if (!(fastest > 0.0) || slowest <= (1.0 + kTolerance) * fastest) return false;
+        std::vector<std::size_t> before(fractions_.size() + 1);
+        for (std::size_t u = 0; u <= fractions_.size(); ++u)
+            before[u] = boundary(count, static_cast<int>(u));
+        std::vector<double> speed(fractions_.size());
+        double total = 0.0;
+        for (std::size_t u = 0; u < fractions_.size(); ++u) {
+            // At least one item's worth, so that a thread left with none can come back.
+            const double items = std::max(1.0, static_cast<double>(before[u + 1] - before[u]));
+            speed[u] = items / busy[u];
+            total += speed[u];
+        }
+        for (std::size_t u = 0; u < fractions_.size(); ++u)
+            fractions_[u] = 0.5 * fractions_[u] + 0.5 * speed[u] / total;
+        normalise();
+        for (std::size_t u = 0; u <= fractions_.size(); ++u)
+            if (boundary(count, static_cast<int>(u)) != before[u]) return true;
+        return false;
+    }
+
+private:
+    static constexpr double kTolerance = 0.03;
+    std::size_t boundary(std::size_t count, int t) const {
+        if (t >= static_cast<int>(fractions_.size())) return count;
+        double sum = 0.0;
+        for (int u = 0; u < t; ++u)
+            sum += fractions_[static_cast<std::size_t>(u)];
+        const auto b = static_cast<std::size_t>(std::llround(sum * static_cast<double>(count)));
+        return std::min(b, count);
+    }
+    void normalise() {
+        double sum = 0.0;
+        for (double& f : fractions_) {
+            f = f > 0.0 && std::isfinite(f) ? f : 0.0;
+            sum += f;
+        }
+        for (double& f : fractions_)
+            f = sum > 0.0 ? f / sum : 1.0 / static_cast<double>(fractions_.size());
+    }
+    std::vector<double> fractions_;
+};
 
 /// A barrier for a fixed team, each thread named by its number. Each arrival publishes the
 /// thread's own epoch (its own cache line) and waits until every other thread's has reached it:

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -314,53 +315,63 @@ void Simulation::advance(std::int64_t steps) {
 
 Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     force_field_.prepare(records_, list_);
-    struct alignas(64) PaddedDrift { // a line of its own: written by one thread, read by all
+    struct alignas(64) PerThread { // a line of its own: written by one thread, read by all
         DriftOutcome drift;
+        double busy_seconds = 0.0; ///< drift and kernel since the last balance
     };
     const int capacity = std::max(1, omp_get_max_threads());
-    std::vector<PaddedDrift> drifts(static_cast<std::size_t>(capacity));
+    std::vector<PerThread> shared(static_cast<std::size_t>(capacity));
     parallel::TeamBarrier barrier(capacity);
     const std::size_t n = particles_.size();
     const std::size_t blocks = list_.blockCount();
     const double drag = settings_.drag;
-    if (seam_records_.size() < static_cast<std::size_t>(capacity))
+    if (seam_records_.size() < static_cast<std::size_t>(capacity)) {
         seam_records_.resize(static_cast<std::size_t>(capacity));
-    const bool seams_current =
-        seams_build_ == list_.buildCount() && seams_team_ == capacity; // as the team found them
+        seams_blocks_.resize(static_cast<std::size_t>(capacity));
+    }
     TeamSteps run;
     double team_approach = list_.approach();
     LeesEdwardsBox team_box = box_;
-    int team_size = capacity;
+    std::vector<double> team_shares;
 #pragma omp parallel num_threads(capacity)
     {
         const int t = omp_get_thread_num();
         const int team = omp_get_num_threads();
 #pragma omp single
         barrier.setSize(team);
-        // Each thread's particles are its blocks' own: what its drift pass writes, its kernel
-        // reads first, and only the particles along the two seams cross to the other threads.
-        const parallel::Range mine = parallel::blockParticles(n, t, team, simd::kLanes);
-        const parallel::Range my_blocks = parallel::staticRange(blocks, t, team);
+        // Each thread owns a contiguous share of the blocks and their particles: what its drift
+        // writes, its kernel reads first, and only the particles along the seams cross to the
+        // other threads. The shares follow the threads' measured speeds (see balance below).
+        parallel::ThreadShares shares(team, fixedOrLearnedShares(team));
+        parallel::Range my_blocks = shares.items(blocks, t);
+        parallel::Range mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
         std::vector<std::uint32_t>& remote = seam_records_[static_cast<std::size_t>(t)];
-        if (!seams_current) listSeamRecords(my_blocks, mine, remote);
+        if (!(seams_build_ == list_.buildCount() &&
+              seams_blocks_[static_cast<std::size_t>(t)] == my_blocks))
+            listSeamRecords(my_blocks, mine, remote);
         LeesEdwardsBox box = box_; // every thread advances its own copy alike
         double approach = list_.approach();
         bool pending_half_kick = half_kick_pending_;
         std::int64_t done = 0;
         DriftOutcome all;
+        PerThread& own = shared[static_cast<std::size_t>(t)];
+        own.busy_seconds = 0.0;
         for (; done < steps; ++done) {
+            const auto drift_start = std::chrono::steady_clock::now();
             box.setStep(box.step() + 1);
-            drifts[static_cast<std::size_t>(t)].drift =
+            own.drift =
                 driftRange(records_.data(), particles_, kick_factors_, box, list_.referenceX(),
                            list_.referenceY(), pending_half_kick, mine.begin, mine.end);
             pending_half_kick = true;
+            const auto drift_end = std::chrono::steady_clock::now();
             barrier.arriveAndWait(t); // every record has moved
             all = DriftOutcome{};
             for (int u = 0; u < team; ++u)
-                all = all.merged(drifts[static_cast<std::size_t>(u)].drift);
+                all = all.merged(shared[static_cast<std::size_t>(u)].drift);
             // The same decision on every thread: they leave the loop together.
             if (!all.finite || list_.needsRebuildAfter(all.max_displacement_sq, box)) break;
             approach = std::max(approach, list_.approachBound(all.max_displacement_sq, box));
+            const auto kernel_start = std::chrono::steady_clock::now();
             // The other threads' records this thread's blocks read have just been written on
             // their cores: asked for all at once, they cross together rather than one miss at
             // a time as the kernel reaches them.
@@ -373,27 +384,54 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
                     particles_.fx[i] -= drag * records_[i].vx; // as evaluate()
                     particles_.fy[i] -= drag * records_[i].vy;
                 }
+            own.busy_seconds +=
+                std::chrono::duration<double>(drift_end - drift_start).count() +
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - kernel_start)
+                    .count();
             barrier.arriveAndWait(t); // no kernel reads a record the next drift pass moves
+            // Balance: every kBalanceSteps, all threads read the same busy times and compute the
+            // same new shares. Which thread sums a particle's forces changes no bit.
+            if (settings_.thread_shares.empty() && (done + 1) % kBalanceSteps == 0) {
+                std::vector<double> busy(static_cast<std::size_t>(team));
+                for (int u = 0; u < team; ++u)
+                    busy[static_cast<std::size_t>(u)] =
+                        shared[static_cast<std::size_t>(u)].busy_seconds;
+                barrier.arriveAndWait(t); // all have read before anyone restarts its clock
+                own.busy_seconds = 0.0;
+                if (shares.rebalance(busy, blocks)) {
+                    my_blocks = shares.items(blocks, t);
+                    mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
+                    listSeamRecords(my_blocks, mine, remote);
+                }
+            }
         }
+        seams_blocks_[static_cast<std::size_t>(t)] = my_blocks; // its own entry, sized before
         if (t == 0) {
-            team_size = team;
             team_box = box;
             team_approach = approach;
             run.completed = done;
             run.interrupted = done < steps;
             run.drift = all;
+            team_shares = shares.fractions();
         }
     }
     box_ = team_box;
     list_.recordApproach(team_approach);
     seams_build_ = list_.buildCount();
-    seams_team_ = team_size;
+    learned_shares_ = team_shares;
     if (run.completed > 0 || run.interrupted) {
         soa_current_ = false;
         // The interrupted step's drift took the owed half-kick; finishStep() owes the next.
         half_kick_pending_ = !run.interrupted;
     }
     return run;
+}
+
+std::vector<double> Simulation::fixedOrLearnedShares(int team) const {
+    if (settings_.thread_shares.size() == static_cast<std::size_t>(team))
+        return settings_.thread_shares;
+    if (learned_shares_.size() == static_cast<std::size_t>(team)) return learned_shares_;
+    return {};
 }
 
 void Simulation::listSeamRecords(parallel::Range blocks, parallel::Range own,

@@ -27,6 +27,9 @@ struct SimulationSettings {
     /// Skip neighbour slots that cannot have closed in since the list was built (no bit changes;
     /// false visits every slot, as a reference for that claim).
     bool skip_unreachable_slots = true;
+    /// Fixed shares of the particles, one per OpenMP thread (a check that the split changes no
+    /// bit); empty, the shares follow the threads' measured speeds.
+    std::vector<double> thread_shares;
 };
 
 /// The state became unphysical (non-finite values, or an overlap past the guard); the message
@@ -109,6 +112,11 @@ private:
     /// The particles outside `own` that the list's `blocks` read (a thread's seams), sorted.
     void listSeamRecords(parallel::Range blocks, parallel::Range own,
                          std::vector<std::uint32_t>& remote) const;
+    /// The shares a team of `team` threads starts from: the settings' fixed ones, else the last
+    /// team's learned ones, else none (equal).
+    std::vector<double> fixedOrLearnedShares(int team) const;
+    /// Steps between two looks at the threads' speeds.
+    static constexpr std::int64_t kBalanceSteps = 16;
     /// Before using particles_: take over what a caller changed through particles().
     void absorbChanges();
     /// After changing particles_: particles() must be refreshed.
@@ -144,11 +152,13 @@ private:
     Particles renumbered_;
     std::vector<double> renumbered_doubles_;
     std::vector<std::uint32_t> renumbered_indices_;
-    /// Per thread of the last team: the other threads' particles its blocks read, for the list
-    /// of build seams_build_ split over seams_team_ threads.
+    /// Per thread of the last team: the other threads' particles its blocks (seams_blocks_) read,
+    /// for the list of build seams_build_.
     std::vector<std::vector<std::uint32_t>> seam_records_;
+    std::vector<parallel::Range> seams_blocks_;
     std::int64_t seams_build_ = -1;
-    int seams_team_ = 0;
+    /// The threads' shares of the blocks that the last team arrived at (its measured speeds).
+    std::vector<double> learned_shares_;
     ParticleVirials virials_;
     FlowProfile profile_;
     Observables observables_;

@@ -132,6 +132,51 @@ TEST(UnitTeamSteps, AdvanceAppliesDragAsStepDoes) {
     expectAdvanceMatchesSteps(shearedScene(0.3), 2);
 }
 
+// Guards that the split of the particles between threads changes no bit: a lopsided fixed split
+// (one thread with a fifth of the blocks) against one thread.
+TEST(UnitTeamSteps, AdvanceGivesTheSameBitsForAnySplitBetweenThreads) {
+    Scene lopsided = shearedScene(0.0);
+    lopsided.settings.thread_shares = {0.2, 0.8};
+    const Scene plain = shearedScene(0.0);
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(1);
+    dem::Simulation one(plain.start, plain.box, plain.law, plain.settings);
+    one.setup(false);
+    one.advance(300);
+    omp_set_num_threads(2);
+    dem::Simulation two(lopsided.start, lopsided.box, lopsided.law, lopsided.settings);
+    two.setup(false);
+    two.advance(300);
+    omp_set_num_threads(saved);
+    EXPECT_EQ(firstDifference(one.particles(), two.particles()), "");
+    EXPECT_EQ(firstSpringDifference(one.exportHistory(), two.exportHistory()), "");
+    EXPECT_GT(two.neighborList().buildCount(), 2);
+}
+
+// Guards the balance: shares move towards the faster thread, stay within the tolerance, and the
+// ranges always cover every item once.
+TEST(UnitTeamSteps, SharesFollowTheThreadsSpeeds) {
+    dem::parallel::ThreadShares shares(2, {});
+    EXPECT_EQ(shares.items(100, 0).end, 50u);
+    EXPECT_FALSE(shares.rebalance({1.00, 1.02}, 100)) << "within the 3 % tolerance";
+    // Thread 1 took twice as long for the same items: it is half as fast.
+    ASSERT_TRUE(shares.rebalance({1.0, 2.0}, 100));
+    const dem::parallel::Range a = shares.items(100, 0), b = shares.items(100, 1);
+    EXPECT_EQ(a.begin, 0u);
+    EXPECT_EQ(a.end, b.begin);
+    EXPECT_EQ(b.end, 100u);
+    // Halfway from 1/2 towards 2/3: 7/12 of the items.
+    EXPECT_EQ(a.end, 58u);
+    // Repeated, the split converges on the speeds (2 : 1) and stops moving.
+    for (int k = 0; k < 20; ++k) {
+        const double items0 = static_cast<double>(shares.items(100, 0).end);
+        shares.rebalance({items0 / 2.0, (100.0 - items0) / 1.0}, 100);
+    }
+    EXPECT_NEAR(static_cast<double>(shares.items(100, 0).end), 66.7, 1.0);
+    // A thread's zero time (nothing measured) changes nothing.
+    EXPECT_FALSE(shares.rebalance({0.0, 1.0}, 100));
+}
+
 // Guards: a non-finite value met inside a run stops it with step()'s diagnosis.
 TEST(UnitTeamSteps, NonFiniteStateStopsTheRunNamingTheParticle) {
     const Scene scene = shearedScene(0.0);
