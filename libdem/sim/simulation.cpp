@@ -345,10 +345,20 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         parallel::ThreadShares shares(team, fixedOrLearnedShares(team));
         parallel::Range my_blocks = shares.items(blocks, t);
         parallel::Range mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
+        // The seam list is a prefetch hint: after a small move of the split it stays, a few
+        // lines off, rather than costing a scan of the thread's list entries.
         std::vector<std::uint32_t>& remote = seam_records_[static_cast<std::size_t>(t)];
-        if (!(seams_build_ == list_.buildCount() &&
-              seams_blocks_[static_cast<std::size_t>(t)] == my_blocks))
-            listSeamRecords(my_blocks, mine, remote);
+        parallel::Range listed = seams_blocks_[static_cast<std::size_t>(t)];
+        auto keepSeamsCurrent = [&](bool list_changed) {
+            const auto moved = [](std::size_t a, std::size_t b) { return a > b ? a - b : b - a; };
+            if (list_changed ||
+                moved(listed.begin, my_blocks.begin) + moved(listed.end, my_blocks.end) >
+                    kSeamSlackBlocks) {
+                listSeamRecords(my_blocks, mine, remote);
+                listed = my_blocks;
+            }
+        };
+        keepSeamsCurrent(seams_build_ != list_.buildCount());
         LeesEdwardsBox box = box_; // every thread advances its own copy alike
         double approach = list_.approach();
         bool pending_half_kick = half_kick_pending_;
@@ -401,11 +411,11 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
                 if (shares.rebalance(busy, blocks)) {
                     my_blocks = shares.items(blocks, t);
                     mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
-                    listSeamRecords(my_blocks, mine, remote);
+                    keepSeamsCurrent(false);
                 }
             }
         }
-        seams_blocks_[static_cast<std::size_t>(t)] = my_blocks; // its own entry, sized before
+        seams_blocks_[static_cast<std::size_t>(t)] = listed; // its own entry, sized before
         if (t == 0) {
             team_box = box;
             team_approach = approach;

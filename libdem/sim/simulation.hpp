@@ -117,6 +117,8 @@ private:
     std::vector<double> fixedOrLearnedShares(int team) const;
     /// Steps between two looks at the threads' speeds.
     static constexpr std::int64_t kBalanceSteps = 16;
+    /// How far (in blocks) a thread's range may move before its seam list is made again.
+    static constexpr std::size_t kSeamSlackBlocks = 8;
     /// Before using particles_: take over what a caller changed through particles().
     void absorbChanges();
     /// After changing particles_: particles() must be refreshed.
@@ -152,8 +154,9 @@ private:
     Particles renumbered_;
     std::vector<double> renumbered_doubles_;
     std::vector<std::uint32_t> renumbered_indices_;
-    /// Per thread of the last team: the other threads' particles its blocks (seams_blocks_) read,
-    /// for the list of build seams_build_.
+    /// Per thread of the last team: the other threads' particles read by the blocks
+    /// seams_blocks_ (its blocks, give or take kSeamSlackBlocks), for the list of build
+    /// seams_build_.
     std::vector<std::vector<std::uint32_t>> seam_records_;
     std::vector<parallel::Range> seams_blocks_;
     std::int64_t seams_build_ = -1;
