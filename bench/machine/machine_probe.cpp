@@ -2,10 +2,11 @@
 // thread scaling in docs/performance.md. A shared VM may place its two vCPUs on one physical core,
 // on two cores of one CCD or on two CCDs, and move them; the same code then scales differently.
 //
-// Prints: the speed-up of a compute-bound AVX-512 loop (independent multiply-add chains with a
-// square root and a division, the pair kernel's kind of work) on two threads over one, the same
-// for a scalar latency-bound loop (LAMMPS's kind), and the time for a cache line to go from one
-// thread to the other and back. Usage: dem-bench-machine
+// Prints: the speed-up of a throughput-bound AVX-512 loop (the pair kernel's kind of work) on two
+// threads over one, the same for a latency-bound scalar loop (LAMMPS's kind, which two SMT
+// siblings run nearly twice as fast as one), and the time for a cache line to go from one thread
+// to the other and back. Usage: dem-bench-machine
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -20,24 +21,22 @@ double seconds(Clock::time_point since) {
     return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-/// Eight independent chains of 8-wide multiply-add, two of them through a square root and a
-/// division: throughput-bound on the vector units. The result keeps the compiler honest.
+/// Twenty-four independent 8-wide chains, half multiplies and half adds: enough independent work
+/// to fill every vector pipe, as the pair kernel's two register halves do. Two threads on two
+/// whole cores run it twice as fast as one; two threads sharing one core (SMT siblings) do not.
+/// The result keeps the compiler honest.
 double vectorWork(long iterations) {
     typedef double Reg __attribute__((vector_size(64)));
-    Reg chain[8];
-    for (int c = 0; c < 8; ++c)
+    constexpr int kChains = 24;
+    Reg chain[kChains];
+    for (int c = 0; c < kChains; ++c)
         chain[c] = Reg{} + (1.0 + 1e-3 * c);
-    const Reg factor = Reg{} + 0.9999, offset = Reg{} + 1e-4;
+    const Reg factor = Reg{} + 0.9999999, offset = Reg{} + 1e-9;
     for (long k = 0; k < iterations; ++k) {
-        for (Reg& c : chain)
-            c = c * factor + offset;
-        for (int c = 0; c < 2; ++c) {
-            Reg root;
-            for (int l = 0; l < 8; ++l)
-                root[l] = __builtin_sqrt(chain[c][l] + offset[l]);
-            chain[c] = chain[c] / root;
-            chain[c] = chain[c] * chain[c];
-        }
+        for (int c = 0; c < kChains / 2; ++c)
+            chain[c] = chain[c] * factor;
+        for (int c = kChains / 2; c < kChains; ++c)
+            chain[c] = chain[c] + offset;
     }
     double sum = 0.0;
     for (const Reg& c : chain)
@@ -68,14 +67,17 @@ template <class Work> double sideBySide(int threads, Work work, long iterations)
     return elapsed;
 }
 
-/// Best of `rounds`: two threads' rate over one thread's.
+/// Two threads' rate over one thread's, the median of `rounds` alternating measurements (the
+/// state of a shared VM changes from one moment to the next; the median is the typical one).
 template <class Work> double speedUp(Work work, long iterations, int rounds) {
-    double one = 1e30, two = 1e30;
+    std::vector<double> ratios;
     for (int r = 0; r < rounds; ++r) {
-        one = std::min(one, sideBySide(1, work, iterations));
-        two = std::min(two, sideBySide(2, work, iterations));
+        const double one = sideBySide(1, work, iterations);
+        const double two = sideBySide(2, work, iterations);
+        ratios.push_back(2.0 * one / two);
     }
-    return 2.0 * one / two;
+    std::sort(ratios.begin(), ratios.end());
+    return ratios[ratios.size() / 2];
 }
 
 /// Nanoseconds for a cache line to go to the other thread and back (ping-pong, best of rounds).
@@ -113,8 +115,8 @@ double roundTripNs(int rounds) {
 } // namespace
 
 int main() {
-    const double vector = speedUp(vectorWork, 2000000, 3);
-    const double scalar = speedUp(scalarWork, 2000000, 3);
+    const double vector = speedUp(vectorWork, 16000000, 3); // ~0.1 s a run, as a benchmark run
+    const double scalar = speedUp(scalarWork, 16000000, 3);
     const double trip = roundTripNs(3);
     std::printf("vector_speedup %.2f\nscalar_speedup %.2f\nline_round_trip_ns %.0f\n", vector,
                 scalar, trip);

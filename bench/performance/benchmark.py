@@ -184,8 +184,9 @@ def main():
     cases = [(phi, rate, a) for phi in (0.80, 0.75) for rate in (1e-4, 1e-3) for a in (0.0, 1e-3)]
     if args.quick:
         cases = cases[:2]
-    probes = [machine_probe(build)]
+    probes = []
     for phi, rate, a in cases:
+        probes.append(machine_probe(build))
         times = {threads: dict(lmp_loop=[], lmp_wall=[], ours_loop=[], ours_wall=[]) for threads in (1, 2)}
         # Interleaved: LAMMPS and dem-sim, one thread and two, in every repetition, so that both
         # codes and both thread counts see the machine in the same states.
@@ -199,12 +200,11 @@ def main():
                 times[threads]["ours_wall"].append(w)
         ps = lambda t: n * steps / min(t)
         for threads in (1, 2):
-            rows.append(dict(phi=phi, rate=rate, a=a, threads=threads,
+            rows.append(dict(phi=phi, rate=rate, a=a, threads=threads, machine=probes[-1]["vector_speedup"],
                              **{key: ps(value) for key, value in times[threads].items()}))
             r = rows[-1]
             print(f"phi {phi} rate {rate:g} a {a:g} threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, "
                   f"dem-sim {r['ours_loop']:.3g} ps/s, ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
-    probes.append(machine_probe(build))
 
     # A configuration LAMMPS prepared itself (../shared/peers/lammps-shear2d.in, 20000 relaxation
     # steps): particles in LAMMPS's random creation order, as a user's data file may be.
@@ -316,23 +316,21 @@ start-up as LAMMPS's Loop time does (dem-sim's includes the samples and the fram
 not the final checkpoint written after the run, as LAMMPS's leaves out a write_restart), "process"
 is the whole command. These machines are noisy: compare within a row.
 
-| phi | rate | a | threads | LAMMPS loop ps/s | dem-sim loop ps/s | ratio (loop) | LAMMPS process ps/s | dem-sim process ps/s | ratio (process) |
-|---|---|---|---|---|---|---|---|---|---|
+| phi | rate | a | threads | LAMMPS loop ps/s | dem-sim loop ps/s | ratio (loop) | LAMMPS process ps/s | dem-sim process ps/s | ratio (process) | machine |
+|---|---|---|---|---|---|---|---|---|---|---|
 """)
         for r in rows:
             f.write(f"| {r['phi']} | {r['rate']:g} | {r['a']:g} | {r['threads']} | {r['lmp_loop']:.3g} | {r['ours_loop']:.3g} | "
                     f"{r['ours_loop'] / r['lmp_loop']:.2f} | {r['lmp_wall']:.3g} | {r['ours_wall']:.3g} | "
-                    f"{r['ours_wall'] / r['lmp_wall']:.2f} |\n")
+                    f"{r['ours_wall'] / r['lmp_wall']:.2f} | {r['machine']:.2f} |\n")
         f.write("\nLAMMPS has no attraction: rows with a = 1e-3 compare cohesive dem-sim with dry LAMMPS on the same file.\n\n")
-        f.write("What the machine gave two threads (`dem-bench-machine`, before and after the table): a compute-bound\n"
-                "AVX-512 loop ran " + " and ".join(f"{p['vector_speedup']:.2f}" for p in probes) +
-                " times as fast on two threads as on one, a latency-bound scalar loop " +
-                " and ".join(f"{p['scalar_speedup']:.2f}" for p in probes) + ", and a cache line took " +
-                " and ".join(f"{p['line_round_trip_ns']:.0f}" for p in probes) + " ns to go to the other\n"
-                "thread and back. The two vCPUs of this shared VM are not always two whole cores: when they are\n"
-                "not, both codes' two-thread rows suffer (LAMMPS's less, its scalar loop leaves more of a core\n"
-                "idle). The two thread counts are interleaved in every repetition, so each row pair saw the\n"
-                "same machine.\n\n")
+        f.write("\"machine\": what the VM gave two threads just before the case (`dem-bench-machine`): how much faster\n"
+                "two threads ran a throughput-bound AVX-512 loop than one (2 = two whole cores; about 1 = two SMT\n"
+                "siblings of one core, or one core's time shared). A latency-bound scalar loop, LAMMPS's kind of\n"
+                "work, gained " + ", ".join(f"{p['scalar_speedup']:.2f}" for p in probes) + " over the same cases, and a\n"
+                "cache line took " + ", ".join(f"{p['line_round_trip_ns']:.0f}" for p in probes) + " ns to go to the other\n"
+                "thread and back. On this shared VM the state changes within seconds; both thread counts are\n"
+                "interleaved in every repetition, so the two rows of a case saw the same machine.\n\n")
         f.write("## From a configuration LAMMPS prepared (dry, phi = 0.80, rate 1e-4)\n\n"
                 "`../shared/peers/lammps-shear2d.in` with 20000 relaxation steps, then `write_data`: the particles are\n"
                 "in LAMMPS's random creation order (the configurations above are numbered in spatial order by\n"
