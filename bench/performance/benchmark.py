@@ -100,20 +100,29 @@ def tile(src, dst, k):
 
 WHERE_THE_TIME_GOES = """
 Where the time goes: the pair kernel is about 80 % of a step, the one pass over the particles
-about 15 %, list builds the rest. Particles are stored in the neighbour list's cell order
-(renumbered at every build) and visited in blocks of 16, held as two AVX-512 registers so that
-two independent halves of the long pair-law chain run side by side; the blocks walk their
-neighbour rows together. Rows are stored slot-major and sorted by separation beyond the
-interaction range, blocks are balanced by their number of contacts, a slot where no lane touches
-is skipped and slots that cannot have closed in since the build are not read; every particle sums
-its own forces (no scatter, bitwise the same for any thread count or storage order). Neighbour
-records are transposed in registers; the Lees-Edwards image needs one fold (offset centred into
-[-Lx/2, Lx/2)). The Coulomb cap is first tested on squares, so the square root and division run
-only for a register with a lane near the cap. The kernel is bound by the throughput of the vector
-pipes (about 140 operations per register of 8 pairs, LAMMPS's arithmetic without FMA; the square
-root and two divisions per pair take about a quarter of it). The rest of a step is one pass: the previous
-step's second half-kick (left pending when no sample is due), the first half-kick, drift,
-displacement check, wrap and the kernel's records.
+about 10 %, list builds the rest. Particles are stored in the neighbour list's cell order (cells
+along a Hilbert curve, renumbered at every build) and visited in blocks of 16, held as two
+AVX-512 registers so that two independent halves of the long pair-law chain run side by side; the
+blocks walk their neighbour rows together. Rows are stored slot-major and sorted by separation
+beyond the interaction range, blocks are balanced by their number of contacts, a slot where no
+lane touches is skipped and slots that cannot have closed in since the build are not read; every
+particle sums its own forces (no scatter, bitwise the same for any thread count, split or storage
+order). Neighbour records are transposed in registers; the Lees-Edwards image needs one fold
+(offset centred into [-Lx/2, Lx/2)). The Coulomb cap is first tested on squares, so the square
+root and division run only for a register with a lane near the cap; the attraction is one
+branch-free expression, kn max(d - r, r - l_c). The kernel is bound by the throughput of the
+vector pipes (about 140 operations per register of 8 pairs, LAMMPS's arithmetic without FMA; the
+square root and two divisions per pair take about a quarter of it). The rest of a step is one pass:
+the previous step's second half-kick (left pending when no sample is due), the first half-kick,
+drift, displacement check, wrap and the kernel's records. Between samples and list builds the
+steps run inside one parallel region (Simulation::advance) with two one-line barriers per step;
+each thread keeps its own particles, prefetches the other threads' records its blocks read, and
+the split follows the threads' measured speeds.
+
+Two threads: the kernel needs whole cores. When the VM's two vCPUs are not two whole cores (the
+"machine" column falls towards 1, or the cores are loaded by a neighbour), dem-sim's second
+thread gains least, LAMMPS's latency-bound scalar code gains more; the thread counts are
+interleaved in every repetition so that both codes see the same machine.
 """
 
 
@@ -127,7 +136,7 @@ def median(values):
     return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2])
 
 
-def targets_section(rows, scaling):
+def targets_section(rows, scaling, effect_rows):
     """How the measured rows stand against the targets of the performance issue."""
     def find(phi, rate, a, threads):
         return next((r for r in rows if r["phi"] == phi and r["rate"] == rate and r["a"] == a and r["threads"] == threads), None)
@@ -143,8 +152,14 @@ def targets_section(rows, scaling):
                      f"(target 1.7, aim 1.9); LAMMPS's two ranks: {two['lmp_loop'] / one['lmp_loop']:.2f}; over all "
                      f"{len(ours)} cases: median {median(ours):.2f}, {min(ours):.2f} to {max(ours):.2f} (LAMMPS: median "
                      f"{median(theirs):.2f}, {min(theirs):.2f} to {max(theirs):.2f})")
-    if one and coh:
-        lines.append(f"- cohesive (a = 1e-3) over dry: {coh['ours_loop'] / one['ours_loop']:.2f} (target >= 0.9)")
+    effects = dict(effect_rows)
+    cohesive = next((v for k, v in effects.items() if k.startswith("cohesive")), None)
+    dry = effect_rows[0][1] if effect_rows else None
+    if cohesive and dry:
+        line = f"- cohesive (a = 1e-3) over dry, interleaved in every repetition: {cohesive / dry:.2f} (target >= 0.9)"
+        if one and coh:
+            line += f"; from the table above (cases run one after the other): {coh['ours_loop'] / one['ours_loop']:.2f}"
+        lines.append(line)
     if len(scaling) > 1:
         lines.append(f"- cost per particle-step from N = {scaling[0]['N']} to {scaling[-1]['N']}: "
                      f"{scaling[0]['ns']:.0f} to {scaling[-1]['ns']:.0f} ns (target: flat)")
@@ -366,7 +381,7 @@ is the whole command. These machines are noisy: compare within a row.
                    "- one snapshot frame: below the noise of this measurement (8 frames added no measurable time)")
                 + f"; the default writes frames only at the start and end of a run, so their share vanishes for "
                   f"runs longer than this {output['steps']}-step one\n")
-        f.write("\n" + targets_section(rows, scaling))
+        f.write("\n" + targets_section(rows, scaling, effect_rows))
         f.write(WHERE_THE_TIME_GOES)
     print(f"wrote {args.out}")
 
