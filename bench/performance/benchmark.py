@@ -158,7 +158,7 @@ def targets_section(rows, scaling, effect_rows):
     if cohesive and dry:
         line = f"- cohesive (a = 1e-3) over dry, interleaved in every repetition: {cohesive / dry:.2f} (target >= 0.9)"
         if one and coh:
-            line += f"; from the table above (cases run one after the other): {coh['ours_loop'] / one['ours_loop']:.2f}"
+            line += f"; in the table above (also interleaved): {coh['ours_loop'] / one['ours_loop']:.2f}"
         lines.append(line)
     if len(scaling) > 1:
         lines.append(f"- cost per particle-step from N = {scaling[0]['N']} to {scaling[-1]['N']}: "
@@ -196,27 +196,31 @@ def main():
             run([export, h5, "--format", "lammps-data", "--out", data[phi]])
 
     rows = []
-    cases = [(phi, rate, a) for phi in (0.80, 0.75) for rate in (1e-4, 1e-3) for a in (0.0, 1e-3)]
+    cases = [(phi, rate) for phi in (0.80, 0.75) for rate in (1e-4, 1e-3)]
     if args.quick:
-        cases = cases[:2]
+        cases = cases[:1]
     probes = []
-    for phi, rate, a in cases:
+    for phi, rate in cases:
         probes.append(machine_probe(build))
-        times = {threads: dict(lmp_loop=[], lmp_wall=[], ours_loop=[], ours_wall=[]) for threads in (1, 2)}
-        # Interleaved: LAMMPS and dem-sim, one thread and two, in every repetition, so that both
-        # codes and both thread counts see the machine in the same states.
+        keys = [(a, threads) for a in (0.0, 1e-3) for threads in (1, 2)]
+        times = {key: dict(lmp_loop=[], lmp_wall=[], ours_loop=[], ours_wall=[]) for key in keys}
+        # Interleaved: in every repetition LAMMPS and dem-sim, one thread and two, dry and
+        # cohesive, so that every row of a case saw the machine in the same states. LAMMPS has
+        # no attraction: its dry run stands beside both dem-sim runs.
         for _ in range(reps):
             for threads in (1, 2):
                 l, w = lammps(data[phi], rate, steps, threads)
-                times[threads]["lmp_loop"].append(l)
-                times[threads]["lmp_wall"].append(w)
-                l, w = demsim(sim, data[phi], rate, steps, threads, a, work)
-                times[threads]["ours_loop"].append(l)
-                times[threads]["ours_wall"].append(w)
+                for a in (0.0, 1e-3):
+                    times[(a, threads)]["lmp_loop"].append(l)
+                    times[(a, threads)]["lmp_wall"].append(w)
+                for a in (0.0, 1e-3):
+                    l, w = demsim(sim, data[phi], rate, steps, threads, a, work)
+                    times[(a, threads)]["ours_loop"].append(l)
+                    times[(a, threads)]["ours_wall"].append(w)
         ps = lambda t: n * steps / min(t)
-        for threads in (1, 2):
+        for a, threads in keys:
             rows.append(dict(phi=phi, rate=rate, a=a, threads=threads, machine=probes[-1]["vector_speedup"],
-                             **{key: ps(value) for key, value in times[threads].items()}))
+                             **{key: ps(value) for key, value in times[(a, threads)].items()}))
             r = rows[-1]
             print(f"phi {phi} rate {rate:g} a {a:g} threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, "
                   f"dem-sim {r['ours_loop']:.3g} ps/s, ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
@@ -338,7 +342,9 @@ is the whole command. These machines are noisy: compare within a row.
             f.write(f"| {r['phi']} | {r['rate']:g} | {r['a']:g} | {r['threads']} | {r['lmp_loop']:.3g} | {r['ours_loop']:.3g} | "
                     f"{r['ours_loop'] / r['lmp_loop']:.2f} | {r['lmp_wall']:.3g} | {r['ours_wall']:.3g} | "
                     f"{r['ours_wall'] / r['lmp_wall']:.2f} | {r['machine']:.2f} |\n")
-        f.write("\nLAMMPS has no attraction: rows with a = 1e-3 compare cohesive dem-sim with dry LAMMPS on the same file.\n\n")
+        f.write("\nLAMMPS has no attraction: rows with a = 1e-3 compare cohesive dem-sim with the dry LAMMPS run of the same\n"
+                "repetitions (the same file). All four rows of a case (dry and cohesive, one thread and two) are\n"
+                "interleaved in every repetition.\n\n")
         f.write("\"machine\": what the VM gave two threads just before the case (`dem-bench-machine`): how much faster\n"
                 "two threads ran a throughput-bound AVX-512 loop than one (2 = two whole cores; about 1 = two SMT\n"
                 "siblings of one core, or one core's time shared). A latency-bound scalar loop, LAMMPS's kind of\n"
