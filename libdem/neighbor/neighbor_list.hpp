@@ -112,6 +112,12 @@ public:
         const std::uint32_t k = position_[i];
         return {block_start_[k / kLanes] + k % kLanes, static_cast<std::uint32_t>(length_[k])};
     }
+    /// row(i) without the slots that cannot hold an interacting pair now (reachableSlots).
+    Row interactingRow(std::size_t i) const {
+        Row r = row(i);
+        r.count = std::min(r.count, reachableSlots(position_[i] / kLanes, approach_));
+        return r;
+    }
     /// Storage index of the neighbour held by an entry.
     std::uint32_t neighbor(std::uint32_t entry) const { return order_[slot_neighbor_[entry]]; }
     std::size_t particleCount() const { return position_.size(); }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 namespace dem {
 namespace {
@@ -28,16 +29,26 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
     o.strain = box.strain();
 
     // Virial parts: the full list counts each pair twice.
+    // The sums run in local variables, which nothing else can alias: kept in registers, not
+    // stored and reloaded per particle (the same additions in the same order).
     std::size_t contacts = 0;
+    double sum_xx[kVirialPartCount] = {}, sum_yy[kVirialPartCount] = {};
+    double sum_xy[kVirialPartCount] = {}, sum_yx[kVirialPartCount] = {};
     for (std::size_t m = 0; m < n; ++m) {
         const VirialAccumulator& a = virials[at(m)];
         for (int k = 0; k < kVirialPartCount; ++k) {
-            o.part[k].xx += a.xx[k];
-            o.part[k].yy += a.yy[k];
-            o.part[k].xy += a.xy[k];
-            o.part[k].yx += a.yx[k];
+            sum_xx[k] += a.xx[k];
+            sum_yy[k] += a.yy[k];
+            sum_xy[k] += a.xy[k];
+            sum_yx[k] += a.yx[k];
         }
         contacts += static_cast<std::size_t>(a.contacts);
+    }
+    for (int k = 0; k < kVirialPartCount; ++k) {
+        o.part[k].xx = sum_xx[k];
+        o.part[k].yy = sum_yy[k];
+        o.part[k].xy = sum_xy[k];
+        o.part[k].yx = sum_yx[k];
     }
     for (auto& s : o.part) {
         s.xx *= -0.5 * inv_area;
@@ -60,21 +71,29 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
         bin_momentum[b] += p.mass[i] * p.vx[i];
     }
     double spin_sum = 0.0, torque_sq = 0.0;
+    double kinetic_xx = 0.0, kinetic_yy = 0.0, kinetic_xy = 0.0;
+    double kinetic_energy = 0.0, fluctuating_energy = 0.0, rotational_energy = 0.0;
     for (std::size_t visited = 0; visited < n; ++visited) {
         const std::size_t i = at(visited);
         const int b = binOf(p.y[i]);
         const double dvx = p.vx[i] - bin_momentum[b] / bin_mass[b];
         const double dvy = p.vy[i];
         const double m = p.mass[i];
-        o.kinetic.xx += m * dvx * dvx;
-        o.kinetic.yy += m * dvy * dvy;
-        o.kinetic.xy += m * dvx * dvy;
-        o.kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
-        o.fluctuating_kinetic_energy += 0.5 * m * (dvx * dvx + dvy * dvy);
-        o.rotational_energy += 0.5 * diskInertia(m, p.radius[i]) * p.omega[i] * p.omega[i];
+        kinetic_xx += m * dvx * dvx;
+        kinetic_yy += m * dvy * dvy;
+        kinetic_xy += m * dvx * dvy;
+        kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+        fluctuating_energy += 0.5 * m * (dvx * dvx + dvy * dvy);
+        rotational_energy += 0.5 * diskInertia(m, p.radius[i]) * p.omega[i] * p.omega[i];
         spin_sum += p.omega[i];
         torque_sq += p.torque[i] * p.torque[i];
     }
+    o.kinetic.xx = kinetic_xx;
+    o.kinetic.yy = kinetic_yy;
+    o.kinetic.xy = kinetic_xy;
+    o.kinetic_energy = kinetic_energy;
+    o.fluctuating_kinetic_energy = fluctuating_energy;
+    o.rotational_energy = rotational_energy;
     o.kinetic.xx *= -inv_area;
     o.kinetic.yy *= -inv_area;
     o.kinetic.xy *= -inv_area;
@@ -94,28 +113,58 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
     o.mean_spin_ratio = box.shearRate() != 0.0 ? (spin_sum / nd) / (-0.5 * box.shearRate())
                                                : std::numeric_limits<double>::quiet_NaN();
 
-    // C_tau and the largest overlap: one more pass over the contacts, only on sample steps.
-    long long sign_sum = 0;
-    double max_overlap = 0.0;
-    for (std::size_t m = 0; m < n; ++m) {
-        const std::size_t i = at(m);
-        const NeighborList::Row row = list.row(i);
-        for (std::uint32_t s_ = 0; s_ < row.count; ++s_) {
-            const std::uint32_t j = list.neighbor(row.entry(s_));
-            const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
-            const double rsq = s.dx * s.dx + s.dy * s.dy;
-            const double radsum = p.radius[i] + p.radius[j];
-            if (rsq < radsum * radsum) {
-                sign_sum += sign(p.torque[i]) * sign(p.torque[j]);
-                const double overlap = radsum - std::sqrt(rsq);
-                max_overlap = std::max(max_overlap, overlap);
-                if (overlap / radsum > o.max_overlap_fraction) {
-                    o.max_overlap_fraction = overlap / radsum;
-                    o.max_overlap_id_i = p.id[i];
-                    o.max_overlap_id_j = p.id[j];
+    // C_tau and the largest overlap: one more pass over the contacts, only on sample steps, in
+    // parallel and in any order: the sign sum is an integer and the largest overlap a maximum,
+    // with ties broken by the pair's ids, so the result is the same for every thread count.
+    struct Overlaps {
+        long long sign_sum = 0;
+        double max_overlap = 0.0;
+        double max_fraction = 0.0;
+        std::int64_t id_i = -1, id_j = -1;
+        void take(double overlap, double fraction, std::int64_t i, std::int64_t j) {
+            max_overlap = std::max(max_overlap, overlap);
+            if (fraction > max_fraction || (fraction == max_fraction && id_i >= 0 &&
+                                            std::pair(i, j) < std::pair(id_i, id_j))) {
+                max_fraction = fraction;
+                id_i = i;
+                id_j = j;
+            }
+        }
+        void merge(const Overlaps& o) {
+            sign_sum += o.sign_sum;
+            max_overlap = std::max(max_overlap, o.max_overlap);
+            if (o.id_i >= 0) take(o.max_overlap, o.max_fraction, o.id_i, o.id_j);
+        }
+    };
+    Overlaps all;
+#pragma omp parallel
+    {
+        Overlaps mine;
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < n; ++i) {
+            // Slots beyond the reachable ones hold no interacting pair, let alone a contact.
+            const NeighborList::Row row = list.interactingRow(i);
+            for (std::uint32_t s_ = 0; s_ < row.count; ++s_) {
+                const std::uint32_t j = list.neighbor(row.entry(s_));
+                const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
+                const double rsq = s.dx * s.dx + s.dy * s.dy;
+                const double radsum = p.radius[i] + p.radius[j];
+                if (rsq < radsum * radsum) {
+                    mine.sign_sum += sign(p.torque[i]) * sign(p.torque[j]);
+                    const double overlap = radsum - std::sqrt(rsq);
+                    mine.take(overlap, overlap / radsum, p.id[i], p.id[j]);
                 }
             }
         }
+#pragma omp critical
+        all.merge(mine);
+    }
+    const long long sign_sum = all.sign_sum;
+    const double max_overlap = all.max_overlap;
+    if (all.id_i >= 0 && all.max_fraction > 0.0) {
+        o.max_overlap_fraction = all.max_fraction;
+        o.max_overlap_id_i = all.id_i;
+        o.max_overlap_id_j = all.id_j;
     }
     o.torque_sign_correlation = contacts > 0
                                     ? static_cast<double>(sign_sum) / static_cast<double>(contacts)
