@@ -223,6 +223,12 @@ TEST(UnitConservation, BitwiseIdenticalForOneAndTwoThreads) {
     EXPECT_EQ(one.o.total.xy, two.o.total.xy);
     EXPECT_EQ(one.o.total.pressure(), two.o.total.pressure());
     EXPECT_EQ(one.o.coordination, two.o.coordination);
+    EXPECT_EQ(one.o.torque_sign_correlation, two.o.torque_sign_correlation);
+    EXPECT_EQ(one.o.max_overlap, two.o.max_overlap);
+    EXPECT_EQ(one.o.max_overlap_fraction, two.o.max_overlap_fraction);
+    EXPECT_EQ(one.o.max_overlap_id_i, two.o.max_overlap_id_i);
+    EXPECT_EQ(one.o.max_overlap_id_j, two.o.max_overlap_id_j);
+    EXPECT_LT(one.o.max_overlap_id_i, one.o.max_overlap_id_j) << "the pair by its smaller id first";
     EXPECT_GT(one.o.coordination, 1.0);
 }
 
