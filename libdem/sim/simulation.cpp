@@ -328,6 +328,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     if (seam_records_.size() < static_cast<std::size_t>(capacity)) {
         seam_records_.resize(static_cast<std::size_t>(capacity));
         seams_blocks_.resize(static_cast<std::size_t>(capacity));
+        seam_sums_.resize(static_cast<std::size_t>(capacity));
     }
     TeamSteps run;
     double team_approach = list_.approach();
@@ -383,10 +384,11 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             approach = std::max(approach, list_.approachBound(all.max_displacement_sq, box));
             const auto kernel_start = std::chrono::steady_clock::now();
             // The other threads' records this thread's blocks read have just been written on
-            // their cores: asked for all at once, they cross together rather than one miss at
-            // a time as the kernel reaches them.
-            for (const std::uint32_t j : remote)
-                __builtin_prefetch(&records_[j], 0, 3);
+            // their cores. Loaded all at once, they cross together (the core keeps dozens of
+            // independent loads in flight) rather than one miss at a time as the kernel reaches
+            // them; a prefetch instruction is not enough (on this EPYC two threads: 10.3 ns per
+            // particle-step with prefetches, 9.5 with loads).
+            seam_sums_[static_cast<std::size_t>(t)].value += touchRecords(remote);
             force_field_.computeBlocks(records_, particles_, box, list_, nullptr, true,
                                        my_blocks.begin, my_blocks.end, approach);
             if (drag > 0.0)
@@ -442,6 +444,13 @@ std::vector<double> Simulation::fixedOrLearnedShares(int team) const {
         return settings_.thread_shares;
     if (learned_shares_.size() == static_cast<std::size_t>(team)) return learned_shares_;
     return {};
+}
+
+double Simulation::touchRecords(const std::vector<std::uint32_t>& indices) const {
+    double sum = 0.0; // used, so that the loads stay
+    for (const std::uint32_t j : indices)
+        sum += records_[j].x;
+    return sum;
 }
 
 void Simulation::listSeamRecords(parallel::Range blocks, parallel::Range own,

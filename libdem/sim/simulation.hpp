@@ -112,6 +112,8 @@ private:
     /// The particles outside `own` that the list's `blocks` read (a thread's seams), sorted.
     void listSeamRecords(parallel::Range blocks, parallel::Range own,
                          std::vector<std::uint32_t>& remote) const;
+    /// Loads one word of each listed record, all independent: the lines arrive together.
+    double touchRecords(const std::vector<std::uint32_t>& indices) const;
     /// The shares a team of `team` threads starts from: the settings' fixed ones, else the last
     /// team's learned ones, else none (equal).
     std::vector<double> fixedOrLearnedShares(int team) const;
@@ -159,6 +161,11 @@ private:
     /// seams_build_.
     std::vector<std::vector<std::uint32_t>> seam_records_;
     std::vector<parallel::Range> seams_blocks_;
+    /// Where each thread puts what touchRecords() read (a line of its own per thread).
+    struct alignas(64) SeamSum {
+        double value = 0.0;
+    };
+    std::vector<SeamSum> seam_sums_;
     std::int64_t seams_build_ = -1;
     /// The threads' shares of the blocks that the last team arrived at (its measured speeds).
     std::vector<double> learned_shares_;
