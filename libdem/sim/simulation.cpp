@@ -346,8 +346,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         parallel::ThreadShares shares(team, fixedOrLearnedShares(team));
         parallel::Range my_blocks = shares.items(blocks, t);
         parallel::Range mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
-        // The seam list is a prefetch hint: after a small move of the split it stays, a few
-        // lines off, rather than costing a scan of the thread's list entries.
+        // The seam list only speeds the kernel up: after a small move of the split it stays, a
+        // few records off, rather than costing a scan of the thread's list entries.
         std::vector<std::uint32_t>& remote = seam_records_[static_cast<std::size_t>(t)];
         parallel::Range listed = seams_blocks_[static_cast<std::size_t>(t)];
         auto keepSeamsCurrent = [&](bool list_changed) {
@@ -367,6 +367,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         DriftOutcome all;
         PerThread& own = shared[static_cast<std::size_t>(t)];
         own.busy_seconds = 0.0;
+        std::vector<double> busy(static_cast<std::size_t>(team)); // the team's, at a balance
         for (; done < steps; ++done) {
             const auto drift_start = std::chrono::steady_clock::now();
             box.setStep(box.step() + 1);
@@ -386,8 +387,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             // The other threads' records this thread's blocks read have just been written on
             // their cores. Loaded all at once, they cross together (the core keeps dozens of
             // independent loads in flight) rather than one miss at a time as the kernel reaches
-            // them; a prefetch instruction is not enough (on this EPYC two threads: 10.3 ns per
-            // particle-step with prefetches, 9.5 with loads).
+            // them; prefetch instructions are not enough (on this EPYC, two threads: 10.15 ns per
+            // particle-step with prefetches, 9.35 with loads, medians of 6 interleaved runs).
             seam_sums_[static_cast<std::size_t>(t)].value += touchRecords(remote);
             force_field_.computeBlocks(records_, particles_, box, list_, nullptr, true,
                                        my_blocks.begin, my_blocks.end, approach);
@@ -404,7 +405,6 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             // Balance: every kBalanceSteps, all threads read the same busy times and compute the
             // same new shares. Which thread sums a particle's forces changes no bit.
             if (settings_.thread_shares.empty() && (done + 1) % kBalanceSteps == 0) {
-                std::vector<double> busy(static_cast<std::size_t>(team));
                 for (int u = 0; u < team; ++u)
                     busy[static_cast<std::size_t>(u)] =
                         shared[static_cast<std::size_t>(u)].busy_seconds;
