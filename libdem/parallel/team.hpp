@@ -76,7 +76,10 @@ public:
             slowest = std::max(slowest, b);
             fastest = std::min(fastest, b);
         }
-        if (!(fastest > 0.0) || slowest <= (1.0 + kTolerance) * fastest) return false;
+        // Too few items to move, nothing measured, or within the tolerance: stay.
+        if (count < 2 * fractions_.size() || !(fastest > 0.0) ||
+            slowest <= (1.0 + kTolerance) * fastest)
+            return false;
         std::vector<std::size_t> before(fractions_.size() + 1);
         for (std::size_t u = 0; u <= fractions_.size(); ++u)
             before[u] = boundary(count, static_cast<int>(u));
@@ -88,8 +91,11 @@ public:
             speed[u] = items / busy[u];
             total += speed[u];
         }
+        // Halfway, and never below a fifth of an equal share: a thread with almost nothing to
+        // do measures mostly its fixed costs, which would make it look fast.
+        const double floor = 0.2 / static_cast<double>(fractions_.size());
         for (std::size_t u = 0; u < fractions_.size(); ++u)
-            fractions_[u] = 0.5 * fractions_[u] + 0.5 * speed[u] / total;
+            fractions_[u] = std::max(floor, 0.5 * fractions_[u] + 0.5 * speed[u] / total);
         normalise();
         for (std::size_t u = 0; u <= fractions_.size(); ++u)
             if (boundary(count, static_cast<int>(u)) != before[u]) return true;

@@ -175,6 +175,13 @@ TEST(UnitTeamSteps, SharesFollowTheThreadsSpeeds) {
     EXPECT_NEAR(static_cast<double>(shares.items(100, 0).end), 66.7, 1.0);
     // A thread's zero time (nothing measured) changes nothing.
     EXPECT_FALSE(shares.rebalance({0.0, 1.0}, 100));
+    // Fewer items than two per thread: nothing to balance.
+    EXPECT_FALSE(shares.rebalance({1.0, 5.0}, 3));
+    // However lopsided the times, no thread falls below a fifth of an equal share.
+    dem::parallel::ThreadShares lopsided(2, {});
+    for (int k = 0; k < 20; ++k)
+        lopsided.rebalance({1e-9, 1.0}, 100);
+    EXPECT_GE(lopsided.items(100, 1).end - lopsided.items(100, 1).begin, 9u);
 }
 
 // Guards: a non-finite value met inside a run stops it with step()'s diagnosis.
