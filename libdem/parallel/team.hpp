@@ -1,8 +1,10 @@
 #pragma once
 // What the threads of one OpenMP team need to run many time steps inside one parallel region:
-// the static split of the work, and a barrier that costs one cache-line exchange. An OpenMP
+// the static split of the work, a split that follows the threads' measured speeds, and a barrier
+// that costs one cache-line exchange. An OpenMP
 // region costs about ten such exchanges (2.9 us against 0.3 us for this barrier on a 2-vCPU
-// EPYC VM, where a line takes 250 ns to cross), which at N = 8192 was a tenth of a step.
+// EPYC VM, where a line took 100 to 450 ns to go there and back), which at N = 8192 was a tenth
+// of a step.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -31,16 +33,15 @@ inline Range staticRange(std::size_t count, int t, int team) {
     return {begin, begin + q + (u < r ? 1 : 0)};
 }
 
-/// Particles stay with the thread that evaluates their forces: thread t's share of the blocks of
-/// `block` particles (the pair kernel's blocks), as particles [begin, end) of `count`.
-inline Range blockParticles(std::size_t count, int t, int team, std::size_t block) {
-    const Range blocks = staticRange((count + block - 1) / block, t, team);
-    return {std::min(count, blocks.begin * block), std::min(count, blocks.end * block)};
-}
-
 /// The particles of blocks [blocks.begin, blocks.end) of `block` particles, of `count`.
 inline Range particlesOfBlocks(Range blocks, std::size_t count, std::size_t block) {
     return {std::min(count, blocks.begin * block), std::min(count, blocks.end * block)};
+}
+
+/// Particles stay with the thread that evaluates their forces: thread t's share of the blocks of
+/// `block` particles (the pair kernel's blocks), as particles [begin, end) of `count`.
+inline Range blockParticles(std::size_t count, int t, int team, std::size_t block) {
+    return particlesOfBlocks(staticRange((count + block - 1) / block, t, team), count, block);
 }
 
 inline bool operator==(Range a, Range b) {
