@@ -50,7 +50,6 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
                                std::vector<std::vector<Candidate>>& rows) {
     const std::size_t n = p.size();
     const double range = listRange();
-    const double range_sq = range * range;
     if (!(range < 0.5 * box.lx() && range < 0.5 * box.ly())) {
         throw std::invalid_argument("neighbour list: box " + std::to_string(box.lx()) + " x " +
                                     std::to_string(box.ly()) +
@@ -61,13 +60,14 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
     const int ncy = static_cast<int>(std::floor(box.ly() / range));
     rows.resize(n);
 
-    auto accept = [&](std::size_t i, std::uint32_t j, std::vector<Candidate>& row) {
-        const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
+    // Neighbour j of a particle at (xi, yi) of radius radius_i as a candidate, and whether it lies
+    // within the pair's listing distance (never beyond the list range, the cell size).
+    auto candidate = [&](double xi, double yi, double radius_i, std::uint32_t j, Candidate& out) {
+        const Separation s = box.separation(xi, yi, p.x[j], p.y[j]);
         const double rsq = s.dx * s.dx + s.dy * s.dy;
-        if (rsq >= range_sq) return;
-        const double pair_range = pairListRange(p.radius[i], p.radius[j]);
-        if (rsq < pair_range * pair_range)
-            row.push_back({std::sqrt(rsq) - (pair_range - skin_), p.id[j], j});
+        const double pair_range = pairListRange(radius_i, p.radius[j]);
+        out = {std::sqrt(rsq) - (pair_range - skin_), p.id[j], j};
+        return rsq < pair_range * pair_range;
     };
     // Closest first relative to the pair's interaction range (r - l_ij: interacting pairs of any
     // sizes come first); ties by id, so the order depends on the positions alone.
@@ -86,8 +86,12 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         for (std::size_t k = 0; k < n; ++k) {
             order_[k] = static_cast<std::uint32_t>(k);
             rows[k].clear();
-            for (std::size_t j = 0; j < n; ++j)
-                if (j != k) accept(k, static_cast<std::uint32_t>(j), rows[k]);
+            for (std::size_t j = 0; j < n; ++j) {
+                Candidate c;
+                if (j != k &&
+                    candidate(p.x[k], p.y[k], p.radius[k], static_cast<std::uint32_t>(j), c))
+                    rows[k].push_back(c);
+            }
             finish(rows[k]);
         }
         return;
@@ -163,11 +167,7 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
                         stencil.resize(2 * (kept + last - first));
                     for (std::uint32_t m = first; m < last; ++m) {
                         const std::uint32_t j = order_[m];
-                        const Separation sep = box.separation(xi, yi, p.x[j], p.y[j]);
-                        const double rsq = sep.dx * sep.dx + sep.dy * sep.dy;
-                        const double pair_range = pairListRange(radius_i, p.radius[j]);
-                        stencil[kept] = {std::sqrt(rsq) - (pair_range - skin_), p.id[j], j};
-                        kept += (j != i) & (rsq < pair_range * pair_range);
+                        kept += (j != i) & candidate(xi, yi, radius_i, j, stencil[kept]);
                     }
                 }
             }

@@ -85,7 +85,7 @@ public:
                 report_.steps_run += quiet;
             }
             const bool frame = isFrameStep(step, target);
-            const bool sample = frame || step % params_.sample_interval == 0;
+            const bool sample = isSampleStep(step, target);
             sim_.step(sample);
             ++report_.steps_run;
             if (sample) {
@@ -94,7 +94,7 @@ public:
                                              std::to_string(step));
                 record(frame);
             }
-            if (hooks_.progress && (step % 256 == 0 || step == target))
+            if (hooks_.progress && (step % kProgressSteps == 0 || step == target))
                 hooks_.progress("shear", step, target);
             if (step == target) break;
             if (hooks_.stop_signal && hooks_.stop_signal->load() != 0) {
@@ -129,16 +129,20 @@ public:
         report_.last = sim_.observables();
     }
 
-    /// Steps between two looks at the wall clock and the stop signal: 256 (the progress
-    /// cadence), fewer for large systems, so that a signal is answered within about 2e6
+    /// Steps between two looks at the wall clock and the stop signal: kProgressSteps, fewer for
+    /// large systems, so that a signal is answered within about 2e6
     /// particle-steps (a fraction of a second).
     static std::int64_t checkCadence(std::size_t particles) {
         const std::int64_t by_size =
             static_cast<std::int64_t>((std::size_t{1} << 21) / std::max<std::size_t>(1, particles));
-        return std::clamp<std::int64_t>(by_size, 1, 256);
+        return std::clamp<std::int64_t>(by_size, 1, kProgressSteps);
     }
+    static constexpr std::int64_t kProgressSteps = 256; ///< a progress line every so many steps
     bool isFrameStep(std::int64_t step, std::int64_t target) const {
         return step == target || (params_.frame_interval > 0 && step % params_.frame_interval == 0);
+    }
+    bool isSampleStep(std::int64_t step, std::int64_t target) const {
+        return isFrameStep(step, target) || step % params_.sample_interval == 0;
     }
     /// A checkpoint by step count or by strain is due after `step` (the box at that step).
     bool checkpointDue(std::int64_t step, const LeesEdwardsBox& box,
@@ -155,9 +159,8 @@ public:
         LeesEdwardsBox probe = sim_.box(); // the strain of a step, as the box will compute it
         for (std::int64_t step = from;; ++step) {
             probe.setStep(step);
-            if (step >= target || step % cadence == 0 || step % 256 == 0 ||
-                isFrameStep(step, target) || step % params_.sample_interval == 0 ||
-                checkpointDue(step, probe, last_checkpoint_strain))
+            if (step >= target || step % cadence == 0 || step % kProgressSteps == 0 ||
+                isSampleStep(step, target) || checkpointDue(step, probe, last_checkpoint_strain))
                 return step;
         }
     }
