@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace dem {
@@ -136,6 +137,12 @@ public:
     std::size_t tableSize() const { return slot_neighbor_.size(); }
     /// Kernel position of each entry's neighbour (padding entries hold the lane's own position).
     const std::uint32_t* slotNeighbors() const { return slot_neighbor_.data(); }
+    /// Points entry `e` at kernel position `to` (a thread's own copy of a record beyond the
+    /// kernel positions, see RecordHalo) and returns where it pointed. Only the pair kernel may
+    /// read the list until every such entry is pointed back.
+    std::uint32_t redirectEntry(std::uint32_t e, std::uint32_t to) {
+        return std::exchange(slot_neighbor_[e], to);
+    }
     /// Row length at each kernel position, as doubles for lane comparisons.
     const double* rowLengths() const { return length_.data(); }
 

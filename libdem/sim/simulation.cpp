@@ -316,20 +316,17 @@ void Simulation::advance(std::int64_t steps) {
 Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     force_field_.prepare(records_, list_);
     struct alignas(64) PerThread { // a line of its own: written by one thread, read by all
-        DriftOutcome drift;
+        DriftOutcome drift[2];     ///< by the parity of the step (see RecordHalo)
         double busy_seconds = 0.0; ///< drift and kernel since the last balance
     };
     const int capacity = std::max(1, omp_get_max_threads());
     std::vector<PerThread> shared(static_cast<std::size_t>(capacity));
     parallel::TeamBarrier barrier(capacity);
     const std::size_t n = particles_.size();
+    const std::size_t positions = records_.size(); // kernel positions: n and the padding
     const std::size_t blocks = list_.blockCount();
     const double drag = settings_.drag;
-    if (seam_records_.size() < static_cast<std::size_t>(capacity)) {
-        seam_records_.resize(static_cast<std::size_t>(capacity));
-        seams_blocks_.resize(static_cast<std::size_t>(capacity));
-        seam_sums_.resize(static_cast<std::size_t>(capacity));
-    }
+    if (halo_.capacity() < capacity) halo_ = parallel::RecordHalo(capacity);
     TeamSteps run;
     double team_approach = list_.approach();
     LeesEdwardsBox team_box = box_;
@@ -340,96 +337,97 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         const int team = omp_get_num_threads();
 #pragma omp single
         barrier.setSize(team);
-        // Each thread owns a contiguous share of the blocks and their particles: what its drift
-        // writes, its kernel reads first, and only the particles along the seams cross to the
-        // other threads. The shares follow the threads' measured speeds (see balance below).
+        // Each thread owns a contiguous share of the blocks and their particles: it drifts them
+        // and sums their forces, and what its blocks read of the others' particles comes through
+        // its halo. The shares follow the threads' measured speeds (see balance below); a new
+        // split ends the run, and the next starts from it.
         parallel::ThreadShares shares(team, fixedOrLearnedShares(team));
-        parallel::Range my_blocks = shares.items(blocks, t);
-        parallel::Range mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
-        // The seam list only speeds the kernel up: after a small move of the split it stays, a
-        // few records off, rather than costing a scan of the thread's list entries.
-        std::vector<std::uint32_t>& remote = seam_records_[static_cast<std::size_t>(t)];
-        parallel::Range listed = seams_blocks_[static_cast<std::size_t>(t)];
-        auto keepSeamsCurrent = [&](bool list_changed) {
-            const auto moved = [](std::size_t a, std::size_t b) { return a > b ? a - b : b - a; };
-            if (list_changed ||
-                moved(listed.begin, my_blocks.begin) + moved(listed.end, my_blocks.end) >
-                    kSeamSlackBlocks) {
-                listSeamRecords(my_blocks, mine, remote);
-                listed = my_blocks;
-            }
-        };
-        keepSeamsCurrent(seams_build_ != list_.buildCount());
+        std::vector<parallel::Range> ranges(static_cast<std::size_t>(team));
+        for (int u = 0; u < team; ++u)
+            ranges[static_cast<std::size_t>(u)] =
+                parallel::particlesOfBlocks(shares.items(blocks, u), positions, simd::kLanes);
+        const parallel::Range my_blocks = shares.items(blocks, t);
+        const parallel::Range mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
+        if (team > 1) halo_.listImports(t, list_, my_blocks, ranges);
+        barrier.arriveAndWait(t);
+#pragma omp single
+        records_.resize(halo_.place(team, positions));
+        // The single's end waits for all: records_ has its final size.
+        if (team > 1) halo_.redirect(t, list_);
+        simd::ParticleRecord* records = records_.data();
         LeesEdwardsBox box = box_; // every thread advances its own copy alike
         double approach = list_.approach();
         bool pending_half_kick = half_kick_pending_;
         std::int64_t done = 0;
+        bool interrupted = false;
         DriftOutcome all;
         PerThread& own = shared[static_cast<std::size_t>(t)];
         own.busy_seconds = 0.0;
         std::vector<double> busy(static_cast<std::size_t>(team)); // the team's, at a balance
         for (; done < steps; ++done) {
+            const unsigned parity = static_cast<unsigned>(done & 1);
             const auto drift_start = std::chrono::steady_clock::now();
             box.setStep(box.step() + 1);
-            own.drift =
-                driftRange(records_.data(), particles_, kick_factors_, box, list_.referenceX(),
+            own.drift[parity] =
+                driftRange(records, particles_, kick_factors_, box, list_.referenceX(),
                            list_.referenceY(), pending_half_kick, mine.begin, mine.end);
             pending_half_kick = true;
+            if (team > 1) halo_.pack(t, records, team, parity);
             const auto drift_end = std::chrono::steady_clock::now();
-            barrier.arriveAndWait(t); // every record has moved
+            // Every record has moved and is packed. The only barrier of a step: a thread past it
+            // may pack the next step into the other buffer while another still unpacks this one,
+            // and nothing else is shared (forces, springs and records are per thread).
+            barrier.arriveAndWait(t);
             all = DriftOutcome{};
             for (int u = 0; u < team; ++u)
-                all = all.merged(shared[static_cast<std::size_t>(u)].drift);
+                all = all.merged(shared[static_cast<std::size_t>(u)].drift[parity]);
             // The same decision on every thread: they leave the loop together.
-            if (!all.finite || list_.needsRebuildAfter(all.max_displacement_sq, box)) break;
+            if (!all.finite || list_.needsRebuildAfter(all.max_displacement_sq, box)) {
+                interrupted = true;
+                break;
+            }
             approach = std::max(approach, list_.approachBound(all.max_displacement_sq, box));
             const auto kernel_start = std::chrono::steady_clock::now();
-            // The other threads' records this thread's blocks read have just been written on
-            // their cores. Loaded all at once, they cross together (the core keeps dozens of
-            // independent loads in flight) rather than one miss at a time as the kernel reaches
-            // them; prefetch instructions are not enough (on this EPYC, two threads: 10.15 ns per
-            // particle-step with prefetches, 9.35 with loads, medians of 6 interleaved runs).
-            seam_sums_[static_cast<std::size_t>(t)].value += touchRecords(remote);
+            if (team > 1) halo_.unpack(t, records, parity);
             force_field_.computeBlocks(records_, particles_, box, list_, nullptr, true,
                                        my_blocks.begin, my_blocks.end, approach);
             if (drag > 0.0)
                 for (std::size_t i = mine.begin; i < mine.end; ++i) {
-                    particles_.fx[i] -= drag * records_[i].vx; // as evaluate()
-                    particles_.fy[i] -= drag * records_[i].vy;
+                    particles_.fx[i] -= drag * records[i].vx; // as evaluate()
+                    particles_.fy[i] -= drag * records[i].vy;
                 }
             own.busy_seconds +=
                 std::chrono::duration<double>(drift_end - drift_start).count() +
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - kernel_start)
                     .count();
-            barrier.arriveAndWait(t); // no kernel reads a record the next drift pass moves
             // Balance: every kBalanceSteps, all threads read the same busy times and compute the
             // same new shares. Which thread sums a particle's forces changes no bit.
-            if (settings_.thread_shares.empty() && (done + 1) % kBalanceSteps == 0) {
+            if (team > 1 && settings_.thread_shares.empty() && (done + 1) % kBalanceSteps == 0) {
+                barrier.arriveAndWait(t); // all are done with this step
                 for (int u = 0; u < team; ++u)
                     busy[static_cast<std::size_t>(u)] =
                         shared[static_cast<std::size_t>(u)].busy_seconds;
                 barrier.arriveAndWait(t); // all have read before anyone restarts its clock
                 own.busy_seconds = 0.0;
                 if (shares.rebalance(busy, blocks)) {
-                    my_blocks = shares.items(blocks, t);
-                    mine = parallel::particlesOfBlocks(my_blocks, n, simd::kLanes);
-                    keepSeamsCurrent(false);
+                    ++done;
+                    break;
                 }
             }
         }
-        seams_blocks_[static_cast<std::size_t>(t)] = listed; // its own entry, sized before
+        if (team > 1) halo_.restore(t, list_);
         if (t == 0) {
             team_box = box;
             team_approach = approach;
             run.completed = done;
-            run.interrupted = done < steps;
+            run.interrupted = interrupted;
             run.drift = all;
             team_shares = shares.fractions();
         }
     }
+    records_.resize(positions);
     box_ = team_box;
     list_.recordApproach(team_approach);
-    seams_build_ = list_.buildCount();
     learned_shares_ = team_shares;
     if (run.completed > 0 || run.interrupted) {
         soa_current_ = false;
@@ -444,27 +442,6 @@ std::vector<double> Simulation::fixedOrLearnedShares(int team) const {
         return settings_.thread_shares;
     if (learned_shares_.size() == static_cast<std::size_t>(team)) return learned_shares_;
     return {};
-}
-
-double Simulation::touchRecords(const std::vector<std::uint32_t>& indices) const {
-    double sum = 0.0; // used, so that the loads stay
-    for (const std::uint32_t j : indices)
-        sum += records_[j].x;
-    return sum;
-}
-
-void Simulation::listSeamRecords(parallel::Range blocks, parallel::Range own,
-                                 std::vector<std::uint32_t>& remote) const {
-    remote.clear();
-    const std::uint32_t* neighbor = list_.slotNeighbors();
-    for (std::size_t b = blocks.begin; b < blocks.end; ++b) {
-        const std::size_t first = list_.blockStart(b);
-        const std::size_t entries = std::size_t{list_.blockSlots(b)} * simd::kLanes;
-        for (std::size_t e = first; e < first + entries; ++e)
-            if (neighbor[e] < own.begin || neighbor[e] >= own.end) remote.push_back(neighbor[e]);
-    }
-    std::sort(remote.begin(), remote.end());
-    remote.erase(std::unique(remote.begin(), remote.end()), remote.end());
 }
 
 void Simulation::checkFinite() const {

@@ -8,6 +8,7 @@
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/observe/observables.hpp"
 #include "libdem/observe/virial_sample.hpp"
+#include "libdem/parallel/record_halo.hpp"
 #include "libdem/parallel/team.hpp"
 #include "libdem/params/model_parameters.hpp"
 #include "libdem/state/particles.hpp"
@@ -109,18 +110,11 @@ private:
     };
     /// Up to `steps` unsampled steps inside one parallel region, until the list must be rebuilt.
     TeamSteps runTeamSteps(std::int64_t steps);
-    /// The particles outside `own` that the list's `blocks` read (a thread's seams), sorted.
-    void listSeamRecords(parallel::Range blocks, parallel::Range own,
-                         std::vector<std::uint32_t>& remote) const;
-    /// Loads one word of each listed record, all independent: the lines arrive together.
-    double touchRecords(const std::vector<std::uint32_t>& indices) const;
     /// The shares a team of `team` threads starts from: the settings' fixed ones, else the last
     /// team's learned ones, else none (equal).
     std::vector<double> fixedOrLearnedShares(int team) const;
     /// Steps between two looks at the threads' speeds.
     static constexpr std::int64_t kBalanceSteps = 16;
-    /// How far (in blocks) a thread's range may move before its seam list is made again.
-    static constexpr std::size_t kSeamSlackBlocks = 8;
     /// Before using particles_: take over what a caller changed through particles().
     void absorbChanges();
     /// After changing particles_: particles() must be refreshed.
@@ -156,17 +150,8 @@ private:
     Particles renumbered_;
     std::vector<double> renumbered_doubles_;
     std::vector<std::uint32_t> renumbered_indices_;
-    /// Per thread of the last team: the other threads' particles read by the blocks
-    /// seams_blocks_ (its blocks, give or take kSeamSlackBlocks), for the list of build
-    /// seams_build_.
-    std::vector<std::vector<std::uint32_t>> seam_records_;
-    std::vector<parallel::Range> seams_blocks_;
-    /// Where each thread puts what touchRecords() read (a line of its own per thread).
-    struct alignas(64) SeamSum {
-        double value = 0.0;
-    };
-    std::vector<SeamSum> seam_sums_;
-    std::int64_t seams_build_ = -1;
+    /// What crosses between the threads of a team (its imports kept for the next run).
+    parallel::RecordHalo halo_{0};
     /// The threads' shares of the blocks that the last team arrived at (its measured speeds).
     std::vector<double> learned_shares_;
     ParticleVirials virials_;
