@@ -327,6 +327,12 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     const std::size_t blocks = list_.blockCount();
     const double drag = settings_.drag;
     if (halo_.capacity() < capacity) halo_ = parallel::RecordHalo(capacity);
+    // The balance counts its steps and the threads' busy times across runs: at large N a run
+    // between two looks of the shear loop can be shorter than kBalanceSteps.
+    if (balance_.busy.size() != static_cast<std::size_t>(capacity)) {
+        balance_.busy.assign(static_cast<std::size_t>(capacity), 0.0);
+        balance_.steps = 0;
+    }
     TeamSteps run;
     double team_approach = list_.approach();
     LeesEdwardsBox team_box = box_;
@@ -362,7 +368,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         bool interrupted = false;
         DriftOutcome all;
         PerThread& own = shared[static_cast<std::size_t>(t)];
-        own.busy_seconds = 0.0;
+        own.busy_seconds = balance_.busy[static_cast<std::size_t>(t)];
+        std::int64_t since_balance = balance_.steps;
         std::vector<double> busy(static_cast<std::size_t>(team)); // the team's, at a balance
         for (; done < steps; ++done) {
             const unsigned parity = static_cast<unsigned>(done & 1);
@@ -402,7 +409,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
                     .count();
             // Balance: every kBalanceSteps, all threads read the same busy times and compute the
             // same new shares. Which thread sums a particle's forces changes no bit.
-            if (team > 1 && settings_.thread_shares.empty() && (done + 1) % kBalanceSteps == 0) {
+            if (team > 1 && settings_.thread_shares.empty() && ++since_balance >= kBalanceSteps) {
+                since_balance = 0;
                 barrier.arriveAndWait(t); // all are done with this step
                 for (int u = 0; u < team; ++u)
                     busy[static_cast<std::size_t>(u)] =
@@ -416,7 +424,9 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             }
         }
         if (team > 1) halo_.restore(t, list_);
+        balance_.busy[static_cast<std::size_t>(t)] = own.busy_seconds; // its own entry
         if (t == 0) {
+            balance_.steps = since_balance;
             team_box = box;
             team_approach = approach;
             run.completed = done;

@@ -154,6 +154,12 @@ private:
     parallel::RecordHalo halo_{0};
     /// The threads' shares of the blocks that the last team arrived at (its measured speeds).
     std::vector<double> learned_shares_;
+    /// Steps since the team last compared its threads' speeds, and each thread's busy seconds.
+    struct BalanceClock {
+        std::int64_t steps = 0;
+        std::vector<double> busy;
+    };
+    BalanceClock balance_;
     ParticleVirials virials_;
     FlowProfile profile_;
     Observables observables_;
