@@ -115,9 +115,10 @@ vector pipes (about 140 operations per register of 8 pairs, LAMMPS's arithmetic 
 square root and two divisions per pair take about a quarter of it). The rest of a step is one pass:
 the previous step's second half-kick (left pending when no sample is due), the first half-kick,
 drift, displacement check, wrap and the kernel's records. Between samples and list builds the
-steps run inside one parallel region (Simulation::advance) with two one-line barriers per step;
-each thread keeps its own particles, prefetches the other threads' records its blocks read, and
-the split follows the threads' measured speeds.
+steps run inside one parallel region (Simulation::advance) with one one-line barrier per step;
+each thread keeps its own particles, the records along the seams that another thread's blocks
+read cross through a halo (packed by their owner after its drift, copied by the reader beyond the
+kernel positions), and the split follows the threads' measured speeds.
 
 Two threads: the kernel needs whole cores. When the VM's two vCPUs are not two whole cores (the
 "machine" column falls towards 1, or the cores are loaded by a neighbour), dem-sim's second

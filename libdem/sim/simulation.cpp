@@ -107,6 +107,10 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
     for (std::size_t m = 0; m < by_id_.size(); ++m)
         by_id_[m] = static_cast<std::uint32_t>(m);
     kick_factors_ = kickFactors(particles_, box_.dt());
+    // Room for a team's halos beyond the kernel positions (RecordHalo), reserved before the
+    // first gather: growing the array later moves every record (100 ms at N = 524288 on this VM),
+    // and untouched room costs no memory.
+    records_.reserve(particles_.size() + simd::kLanes + particles_.size() / 8 + 4096);
     rebuildList();
 }
 
