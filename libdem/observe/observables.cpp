@@ -144,13 +144,23 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
         for (std::size_t i = 0; i < n; ++i) {
             // Slots beyond the reachable ones hold no interacting pair, let alone a contact.
             const NeighborList::Row row = list.interactingRow(i);
+            const int sign_i = sign(p.torque[i]);
             for (std::uint32_t s_ = 0; s_ < row.count; ++s_) {
                 const std::uint32_t j = list.neighbor(row.entry(s_));
                 const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
                 const double rsq = s.dx * s.dx + s.dy * s.dy;
                 const double radsum = p.radius[i] + p.radius[j];
-                if (rsq < radsum * radsum) {
-                    mine.sign_sum += sign(p.torque[i]) * sign(p.torque[j]);
+                const bool touching = rsq < radsum * radsum;
+                mine.sign_sum += touching ? sign_i * sign(p.torque[j]) : 0; // no branch
+                // The square root and division only for a contact that may reach (or tie) the
+                // largest overlap or fraction so far: r <= max(d - overlap, d (1 - fraction)),
+                // widened far beyond rounding, so that no pair that take() would keep is left
+                // out (the bits do not change; a sampled step with every contact through take()
+                // spent a quarter of its time here).
+                const double reach =
+                    std::max(radsum - mine.max_overlap, radsum * (1.0 - mine.max_fraction)) *
+                    (1.0 + 1e-9);
+                if (touching & (rsq <= reach * reach)) {
                     const double overlap = radsum - std::sqrt(rsq);
                     mine.take(overlap, overlap / radsum, p.id[i], p.id[j]);
                 }

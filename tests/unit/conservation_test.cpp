@@ -232,4 +232,79 @@ TEST(UnitConservation, BitwiseIdenticalForOneAndTwoThreads) {
     EXPECT_GT(one.o.coordination, 1.0);
 }
 
+// Guards the contact pass of a sample (C_tau, the largest overlap and its fraction, the pair's
+// ids) against every pair of particles, brute force: the pass skips the square root for contacts
+// that cannot reach the largest so far, which must change no bit.
+// A random sheared state, and a square lattice whose contacts all overlap by exactly the same
+// amount, so that the pair named is the tie-break's (the lowest ids), whatever the visiting order.
+void expectContactObservablesMatchBruteForce(const dem::Simulation& sim) {
+    const dem::Particles& p = sim.particles(); // id order
+    const dem::Observables& o = sim.observables();
+    long long sign_sum = 0, entries = 0;
+    double max_overlap = 0.0, max_fraction = 0.0;
+    std::int64_t id_i = -1, id_j = -1;
+    const auto sign = [](double v) { return (v > 0.0) - (v < 0.0); };
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            const dem::Separation s = sim.box().separation(p.x[i], p.y[i], p.x[j], p.y[j]);
+            const double rsq = s.dx * s.dx + s.dy * s.dy;
+            const double radsum = p.radius[i] + p.radius[j];
+            if (!(rsq < radsum * radsum)) continue;
+            entries += 2; // both rows hold the pair
+            sign_sum += 2 * sign(p.torque[i]) * sign(p.torque[j]);
+            const double overlap = radsum - std::sqrt(rsq);
+            max_overlap = std::max(max_overlap, overlap);
+            const double fraction = overlap / radsum;
+            const std::int64_t a = std::min(p.id[i], p.id[j]), b = std::max(p.id[i], p.id[j]);
+            if (fraction > max_fraction ||
+                (fraction == max_fraction && std::pair(a, b) < std::pair(id_i, id_j))) {
+                max_fraction = fraction;
+                id_i = a;
+                id_j = b;
+            }
+        }
+    ASSERT_GT(entries, 400) << "the state should be dense";
+    EXPECT_EQ(o.coordination, static_cast<double>(entries) / static_cast<double>(p.size()));
+    EXPECT_EQ(o.torque_sign_correlation,
+              static_cast<double>(sign_sum) / static_cast<double>(entries));
+    EXPECT_EQ(o.max_overlap, max_overlap);
+    EXPECT_EQ(o.max_overlap_fraction, max_fraction);
+    EXPECT_EQ(o.max_overlap_id_i, id_i);
+    EXPECT_EQ(o.max_overlap_id_j, id_j);
+}
+
+TEST(UnitConservation, ContactObservablesMatchAllPairsByBruteForce) {
+    double L = 0.0;
+    const dem::Particles initial = randomState(400, 0.84, 31, 0.2, L);
+    dem::Simulation sim(initial, dem::LeesEdwardsBox(L, L, 0.02, 2.5e-3), kFull,
+                        demtest::settingsWithSkin(0.3));
+    sim.setup(true);
+    for (int k = 1; k <= 200; ++k)
+        sim.step(k == 200);
+    expectContactObservablesMatchBruteForce(sim);
+}
+
+TEST(UnitConservation, TiedOverlapsNameThePairOfLowestIds) {
+    constexpr int kSide = 16;
+    double unused = 0.0;
+    dem::Particles lattice = randomState(kSide * kSide, 0.5, 3, 0.0, unused);
+    // Ids in ascending order, sites shuffled: ids are not in the order of space.
+    std::vector<int> site(lattice.size());
+    for (std::size_t k = 0; k < site.size(); ++k)
+        site[k] = static_cast<int>(k);
+    std::shuffle(site.begin(), site.end(), std::mt19937_64(5));
+    for (std::size_t k = 0; k < lattice.size(); ++k) {
+        lattice.x[k] = 0.5 + static_cast<double>(site[k] % kSide); // spacing 1, exactly
+        lattice.y[k] = 0.5 + static_cast<double>(site[k] / kSide);
+        lattice.radius[k] = 0.5078125; // overlap 1/64 with each of four neighbours, exactly
+        lattice.mass[k] = 1.0;
+        lattice.vx[k] = lattice.vy[k] = lattice.omega[k] = 0.0;
+    }
+    dem::Simulation sim(lattice, dem::LeesEdwardsBox(kSide, kSide, 0.0, 2.5e-3), kFull,
+                        demtest::settingsWithSkin(0.3));
+    sim.setup(true);
+    ASSERT_EQ(sim.observables().coordination, 4.0);
+    expectContactObservablesMatchBruteForce(sim);
+}
+
 } // namespace
