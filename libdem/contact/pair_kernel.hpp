@@ -112,10 +112,15 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                 shell = active & ~contact;
             }
             if (!simd::any(active)) {
-                // Nothing touches: the pairs that just separated forget their springs.
+                // Nothing touches: the pairs that just separated forget their springs. Most
+                // such slots hold zeros already: left unwritten, their lines need no write-back
+                // (one thread, interleaved medians: N = 524288 37.1 -> 36.4 ns per particle-step,
+                // 65536 15.7 -> 14.6, 8192 unchanged).
                 if constexpr (Friction::hasHistory) {
-                    simd::store(hist_x + e, VecD{});
-                    simd::store(hist_y + e, VecD{});
+                    if (simd::anyBitSet(simd::load(hist_x + e), simd::load(hist_y + e))) {
+                        simd::store(hist_x + e, VecD{});
+                        simd::store(hist_y + e, VecD{});
+                    }
                 }
                 continue;
             }

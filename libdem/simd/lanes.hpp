@@ -103,6 +103,11 @@ struct VecD {
 [[gnu::always_inline]] inline bool any(Mask m) {
     return any(m.lo | m.hi);
 }
+/// Whether any lane of a or b has any bit set (-0.0 counts: bits, not values).
+[[gnu::always_inline]] inline bool anyBitSet(VecD a, VecD b) {
+    return any(reinterpret_cast<RegMask>(a.lo) | reinterpret_cast<RegMask>(a.hi) |
+               reinterpret_cast<RegMask>(b.lo) | reinterpret_cast<RegMask>(b.hi));
+}
 
 /// Lane-wise square root; with -fno-math-errno (set for libdem) this is one vector instruction.
 [[gnu::always_inline]] inline Reg sqrt(Reg a) {
