@@ -139,7 +139,8 @@ private:
     KickFactors kick_factors_;
     /// The pair kernel's copy of the particles, index for index. Between samples the drift pass
     /// advances the records alone, and they hold the dynamic state (x, y, vx, vy, omega):
-    /// particles_ has it too only while soa_current_ (syncParticles() brings it over).
+    /// particles_ has it too only while soa_current_ (syncParticles() brings it over). During a
+    /// team run it holds the threads' halos beyond the kernel positions (RecordHalo).
     std::vector<simd::ParticleRecord> records_;
     bool soa_current_ = true;
     /// The last step's second half-kick is owed: the next step's drift pass applies it (one pass
