@@ -361,7 +361,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         if (team > 1) halo_.listImports(t, list_, my_blocks, ranges);
         barrier.arriveAndWait(t);
 #pragma omp single
-        records_.resize(halo_.place(team, positions));
+        records_.resize(team > 1 ? halo_.place(team, positions) : positions); // one: no halo
         // The single's end waits for all: records_ has its final size.
         if (team > 1) halo_.redirect(t, list_);
         simd::ParticleRecord* records = records_.data();
