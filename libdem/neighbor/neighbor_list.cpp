@@ -250,15 +250,30 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     old_springs.clear();
     const bool carry = keep_history_ && position_.size() == n;
     if (carry) {
+        // Counted, placed, then written, each particle's by the thread that reads its row.
+        auto carried = [&](std::uint32_t e) {
+            return history_.sx[e] != 0.0 || history_.sy[e] != 0.0;
+        };
         old_first.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
             const Row r = row(i);
+            std::uint32_t count = 0;
+            for (std::uint32_t s = 0; s < r.count; ++s)
+                count += carried(r.entry(s));
+            old_first[i + 1] = count;
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            old_first[i + 1] += old_first[i];
+        old_springs.resize(old_first[n]);
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            const Row r = row(i);
+            std::uint32_t o = old_first[i];
             for (std::uint32_t s = 0; s < r.count; ++s) {
                 const std::uint32_t e = r.entry(s);
-                if (history_.sx[e] != 0.0 || history_.sy[e] != 0.0)
-                    old_springs.push_back({neighbor(e), history_.sx[e], history_.sy[e]});
+                if (carried(e)) old_springs[o++] = {neighbor(e), history_.sx[e], history_.sy[e]};
             }
-            old_first[i + 1] = static_cast<std::uint32_t>(old_springs.size());
         }
     }
 
@@ -285,14 +300,24 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
         block_start_[b] = total;
         total += static_cast<std::uint32_t>(longest * kLanes);
     }
+    // Sized here, filled below by the thread that owns each block: written once, from the core
+    // whose kernel will read them (filled here, they would be written twice, and cross to the
+    // other core: two threads spent as long on the fill as one).
     slot_neighbor_.resize(total);
-    slot_gap_.assign(total / kLanes, std::numeric_limits<double>::infinity());
+    slot_gap_.resize(total / kLanes);
     if (keep_history_) {
-        history_.sx.assign(total, 0.0);
-        history_.sy.assign(total, 0.0);
+        history_.sx.resize(total);
+        history_.sy.resize(total);
     }
 #pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
+        const std::size_t first = block_start_[b], entries = std::size_t{block_slots_[b]} * kLanes;
+        std::fill_n(slot_gap_.begin() + static_cast<long>(first / kLanes), block_slots_[b],
+                    std::numeric_limits<double>::infinity());
+        if (keep_history_) {
+            std::fill_n(history_.sx.begin() + static_cast<long>(first), entries, 0.0);
+            std::fill_n(history_.sy.begin() + static_cast<long>(first), entries, 0.0);
+        }
         for (std::size_t lane = 0; lane < kLanes; ++lane) {
             const std::size_t k = b * kLanes + lane;
             const std::size_t len = k < n ? rows_[k].size() : 0;
