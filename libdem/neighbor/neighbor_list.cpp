@@ -301,8 +301,8 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
         total += static_cast<std::uint32_t>(longest * kLanes);
     }
     // Sized here, filled below by the thread that owns each block: written once, from the core
-    // whose kernel will read them (filled here, they would be written twice, and cross to the
-    // other core: two threads spent as long on the fill as one).
+    // whose kernel will read them. (Zeroed here by one thread first, they were written twice and
+    // the other thread's share crossed cores: two threads filled no faster than one.)
     slot_neighbor_.resize(total);
     slot_gap_.resize(total / kLanes);
     if (keep_history_) {
