@@ -70,8 +70,9 @@ public:
     void step(bool sample);
     /// `steps` steps without a sample: the same bits as as many step(false) calls, faster. Between
     /// list builds the steps run inside one parallel region, each thread advancing and evaluating
-    /// its own share of the particles, with two light barriers per step in place of two OpenMP
-    /// regions. Throws as step() does.
+    /// its own share of the particles, with one light barrier per step in place of two OpenMP
+    /// regions; what a thread reads of another's particles comes through a halo (RecordHalo).
+    /// Throws as step() does.
     void advance(std::int64_t steps);
 
     /// The particles in ascending id order. The mutable form lets a caller change the state
