@@ -128,6 +128,12 @@ TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnTwoThreads) {
     expectAdvanceMatchesSteps(shearedScene(0.0), 2);
 }
 
+// Three threads on two cores: a thread imports from two owners and exports to two readers, and
+// the middle thread has a seam on each side (RecordHalo's multi-owner bookkeeping).
+TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnThreeThreads) {
+    expectAdvanceMatchesSteps(shearedScene(0.0), 3);
+}
+
 TEST(UnitTeamSteps, AdvanceAppliesDragAsStepDoes) {
     expectAdvanceMatchesSteps(shearedScene(0.3), 2);
 }
