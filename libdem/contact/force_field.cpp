@@ -36,13 +36,13 @@ template <class Friction> Friction makeFriction(const ContactParameters& c, doub
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample, bool Update>
 void runKernel(const ForceField& ff, const simd::ParticleRecord* rec, const double* eta_n,
                Particles& p, const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
-               std::size_t block_begin, std::size_t block_end, double approach) {
+               std::size_t block_begin, std::size_t block_end, double approach, bool prefetch) {
     const ContactParameters& c = ff.parameters();
     const ContactLaw<Cohesion, Damping, Friction> law{
         LinearRepulsion{c.kn}, makeCohesion<Cohesion>(c), makeDamping<Damping>(c),
         makeFriction<Friction>(c, ff.dt())};
     computeBlockForces<Cohesion, Damping, Friction, Sheared, Sample, Update>(
-        law, rec, eta_n, box, list, p, sample, block_begin, block_end, approach);
+        law, rec, eta_n, box, list, p, sample, block_begin, block_end, approach, prefetch);
 }
 
 template <class Cohesion, class Damping, class Friction>
@@ -165,9 +165,10 @@ void ForceField::computeBlocks(const std::vector<simd::ParticleRecord>& records,
                                double approach) const {
     // A box that has never been sheared (offset and rate zero) needs no image terms.
     const bool sheared = box.offset() != 0.0 || box.shearRate() != 0.0;
+    const bool prefetch = records.size() >= kPrefetchFromPositions;
     kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](
         *this, records.data(), eta_n_.data(), p, box, list, sample, block_begin, block_end,
-        approach);
+        approach, prefetch);
 }
 
 void ForceField::compute(const std::vector<simd::ParticleRecord>& records, Particles& p,

@@ -53,7 +53,11 @@ public:
 
     using Kernel = void (*)(const ForceField&, const simd::ParticleRecord*, const double*,
                             Particles&, const LeesEdwardsBox&, NeighborList&, ParticleVirials*,
-                            std::size_t, std::size_t, double);
+                            std::size_t, std::size_t, double, bool);
+    /// From this many records (2 MiB of them) the kernel prefetches the data of the blocks
+    /// ahead: at N = 8192 it is all in cache and prefetching costs 6 %, at 65536 it gains 3 %
+    /// and at 524288 a third (see pair_kernel.hpp).
+    static constexpr std::size_t kPrefetchFromPositions = 32768;
 
 private:
     ContactParameters params_;

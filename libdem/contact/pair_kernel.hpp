@@ -40,19 +40,28 @@ struct VirialLanes : VirialSums<VecD, VecD> {
     }
 };
 
+/// Blocks ahead of the one being evaluated whose data the kernel asks the memory for: their list
+/// entries, damping coefficients and springs (kTableAhead), and the records their reachable slots
+/// name (kRecordsAhead; its entries were asked for kTableAhead - kRecordsAhead blocks before).
+/// Measured with dem-bench-kernel, one thread, interleaved minima (force evaluation per
+/// particle): N = 524288 29.8 -> 19.4 ns, 65536 14.4 -> 14.0; N = 8192 11.5 -> 12.7, where
+/// everything is in cache already, so ForceField asks for it only above kPrefetchFromPositions.
+inline constexpr std::size_t kTableAhead = 4, kRecordsAhead = 2;
+
 /// Forces and torques on every particle from the list, written into p.fx, p.fy, p.torque (by
 /// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()),
 /// `eta_n` the damping coefficient m_red gamma_n of every list entry (read only with damping).
 /// Sheared: the box has a non-zero offset or shear rate (otherwise the image terms are skipped).
 /// The blocks [block_begin, block_end) only (a thread's share); `approach`: the list's approach
-/// bound, for the slots that may be skipped.
+/// bound, for the slots that may be skipped. `prefetch`: ask for the data of the blocks ahead (a
+/// large system; changes no result).
 template <class Cohesion, class Damping, class Friction, bool Sheared, bool Sample,
           bool UpdateHistory>
 void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                         const simd::ParticleRecord* rec, const double* eta_n,
                         const LeesEdwardsBox& box, NeighborList& list, Particles& p,
                         ParticleVirials* sample, std::size_t block_begin, std::size_t block_end,
-                        double approach) {
+                        double approach, bool prefetch) {
     using simd::select;
     using simd::zeroUnless;
     constexpr int W = simd::kLanes;
@@ -74,6 +83,35 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
         VecD fx{}, fy{}, tq{};
         [[maybe_unused]] VirialLanes acc;
 
+        if (prefetch) {
+            // The neighbours' records are where a large system waits: 90 % lie within 128
+            // kernel positions, but the rest are spread too irregularly for the hardware to
+            // predict.
+            if (b + kTableAhead < block_end) {
+                const std::size_t ahead = list.blockStart(b + kTableAhead);
+                for (std::uint32_t s = 0; s < list.blockSlots(b + kTableAhead); ++s) {
+                    const std::size_t e = ahead + std::size_t{s} * W;
+                    __builtin_prefetch(nbr + e);
+                    if constexpr (Damping::enabled) {
+                        __builtin_prefetch(eta_n + e);
+                        __builtin_prefetch(eta_n + e + W / 2);
+                    }
+                    if constexpr (Friction::hasHistory) {
+                        __builtin_prefetch(hist_x + e, 1);
+                        __builtin_prefetch(hist_x + e + W / 2, 1);
+                        __builtin_prefetch(hist_y + e, 1);
+                        __builtin_prefetch(hist_y + e + W / 2, 1);
+                    }
+                }
+            }
+            if (b + kRecordsAhead < block_end) {
+                const std::size_t ahead = list.blockStart(b + kRecordsAhead);
+                const std::uint32_t reach = list.reachableSlots(b + kRecordsAhead, approach);
+                for (std::uint32_t s = 0; s < reach; ++s)
+                    for (int l = 0; l < W; ++l)
+                        __builtin_prefetch(rec + nbr[ahead + std::size_t{s} * W + l]);
+            }
+        }
         const std::uint32_t slots = list.reachableSlots(b, approach);
         const std::size_t first = list.blockStart(b); // once: the stores below may alias the list
         for (std::uint32_t s = 0; s < slots; ++s) {

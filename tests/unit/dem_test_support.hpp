@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 namespace demtest {
@@ -57,6 +58,24 @@ inline dem::SimulationSettings settingsWithSkin(double skin, int profile_bins = 
     // test.
     s.max_overlap_fraction = 0.0;
     return s;
+}
+
+/// A dense, jittered bidisperse lattice of side x side disks (phi about 0.8) with random velocities
+/// and spins, in a square box of side `box_length`.
+inline dem::Particles denseLattice(int side, double& box_length) {
+    const double spacing = 1.08;
+    box_length = side * spacing;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.04, 0.04), speed(-0.05, 0.05);
+    std::vector<Disk> disks;
+    for (int iy = 0; iy < side; ++iy)
+        for (int ix = 0; ix < side; ++ix) {
+            const double d = (ix + iy) % 2 == 0 ? 1.0 : 1.25;
+            disks.push_back({d, (ix + 0.5) * spacing + jitter(rng),
+                             (iy + 0.5) * spacing + jitter(rng), speed(rng), speed(rng),
+                             4.0 * speed(rng)});
+        }
+    return makeParticles(disks);
 }
 
 /// |a - b| <= rel * max(|a|, |b|), with an absolute floor for values that should be zero.

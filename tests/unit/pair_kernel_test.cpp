@@ -7,26 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 namespace {
-
-/// A dense, jittered bidisperse lattice (phi about 0.8) with random velocities and spins.
-dem::Particles denseState(int side, double& box_length) {
-    const double spacing = 1.08;
-    box_length = side * spacing;
-    std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> jitter(-0.04, 0.04), speed(-0.05, 0.05);
-    std::vector<demtest::Disk> disks;
-    for (int iy = 0; iy < side; ++iy)
-        for (int ix = 0; ix < side; ++ix) {
-            const double d = (ix + iy) % 2 == 0 ? 1.0 : 1.25;
-            disks.push_back({d, (ix + 0.5) * spacing + jitter(rng),
-                             (iy + 0.5) * spacing + jitter(rng), speed(rng), speed(rng),
-                             4.0 * speed(rng)});
-        }
-    return demtest::makeParticles(disks);
-}
 
 void expectSameState(const dem::Simulation& a, const dem::Simulation& b, int step) {
     const dem::Particles &p = a.particles(), &q = b.particles();
@@ -85,7 +67,7 @@ TEST(UnitPairKernel, SkippedSlotsChangeNoBit) {
     for (const double attraction : {0.0, 0.02}) {
         SCOPED_TRACE(testing::Message() << "attraction " << attraction);
         double L = 0.0;
-        const dem::Particles start = denseState(14, L);
+        const dem::Particles start = demtest::denseLattice(14, L);
         const dem::ContactParameters law =
             demtest::contactParameters(1.0, 0.5, 0.5, 0.5, attraction);
         const dem::LeesEdwardsBox box(L, L, 0.05, 2.5e-2);
