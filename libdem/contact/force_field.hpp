@@ -54,10 +54,11 @@ public:
     using Kernel = void (*)(const ForceField&, const simd::ParticleRecord*, const double*,
                             Particles&, const LeesEdwardsBox&, NeighborList&, ParticleVirials*,
                             std::size_t, std::size_t, double, bool);
-    /// From this many records (2 MiB of them) the kernel prefetches the data of the blocks
-    /// ahead: at N = 8192 it is all in cache and prefetching costs 6 %, at 65536 it gains 3 %
-    /// and at 524288 a third (see pair_kernel.hpp).
-    static constexpr std::size_t kPrefetchFromPositions = 32768;
+    /// From this many records (6 MiB of them) the kernel prefetches the data of the blocks
+    /// ahead. A tuning for this machine's caches (dem-sim, one thread, ns per particle-step,
+    /// interleaved): N = 524288 33 -> 24, 131072 30 -> 21, but 65536 18.7 -> 20.3 and 8192
+    /// 6 % slower, where the data are in cache already (see pair_kernel.hpp).
+    static constexpr std::size_t kPrefetchFromPositions = 98304;
 
 private:
     ContactParameters params_;

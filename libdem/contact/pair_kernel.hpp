@@ -44,8 +44,8 @@ struct VirialLanes : VirialSums<VecD, VecD> {
 /// entries, damping coefficients and springs (kTableAhead), and the records their reachable slots
 /// name (kRecordsAhead; its entries were asked for kTableAhead - kRecordsAhead blocks before).
 /// Measured with dem-bench-kernel, one thread, interleaved minima (force evaluation per
-/// particle): N = 524288 29.8 -> 19.4 ns, 65536 14.4 -> 14.0; N = 8192 11.5 -> 12.7, where
-/// everything is in cache already, so ForceField asks for it only above kPrefetchFromPositions.
+/// particle): N = 524288 29.8 -> 19.4 ns. In cache it costs time, so ForceField asks for it only
+/// from kPrefetchFromPositions on.
 inline constexpr std::size_t kTableAhead = 4, kRecordsAhead = 2;
 
 /// Forces and torques on every particle from the list, written into p.fx, p.fy, p.torque (by

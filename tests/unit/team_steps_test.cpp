@@ -139,7 +139,7 @@ TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnThreeThreads) {
 TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnALargeSystem) {
     Scene large;
     double length = 0.0;
-    large.start = demtest::denseLattice(182, length);
+    large.start = demtest::denseLattice(314, length);
     ASSERT_GE(large.start.size(), dem::ForceField::kPrefetchFromPositions);
     large.box = dem::LeesEdwardsBox(length, length, 0.05, 2.5e-3);
     large.law = demtest::contactParameters(1.0, 0.5, 0.5, 0.5, 0.02);
