@@ -118,7 +118,10 @@ drift, displacement check, wrap and the kernel's records. Between samples and li
 steps run inside one parallel region (Simulation::advance) with one one-line barrier per step;
 each thread keeps its own particles, the records along the seams that another thread's blocks
 read cross through a halo (packed by their owner after its drift, copied by the reader beyond the
-kernel positions), and the split follows the threads' measured speeds.
+kernel positions), and the split follows the threads' measured speeds. In systems beyond the
+caches (from 98304 particles) each block asks the memory for the list entries and springs of the
+block 4 ahead and for the neighbours' records of the block 2 ahead; what remains at large N is the
+step's traffic, about 400 bytes per particle-step (docs/architecture.md).
 
 Two threads: the kernel needs whole cores. When the VM's two vCPUs are not two whole cores (the
 "machine" column falls towards 1, or the cores are loaded by a neighbour), dem-sim's second
