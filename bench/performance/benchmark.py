@@ -11,6 +11,8 @@ of the same file. A scaling table (dem-sim alone, N from 1024 to 524288 by tilin
 configurations) gives cost per particle-step and peak memory per particle.
 
 Usage: benchmark.py BUILD_DIR [--quick] [--reps R] [--steps S] [--out docs/performance.md]
+       benchmark.py BUILD_DIR --data FILE [--rates 1e-4,1e-3] [--reps R] [--steps S] [--out PAGE]
+(--data: only the side-by-side table, on a relaxed configuration of one's own.)
 """
 import argparse
 import os
@@ -170,6 +172,73 @@ def targets_section(rows, scaling, effect_rows):
     return "\n".join(lines) + "\n"
 
 
+def side_by_side(build, data_file, n, rate, steps, reps, work, label):
+    """LAMMPS and dem-sim on one data file at one shear rate: dry and cohesive (a = 1e-3), one thread
+    and two, interleaved in every repetition. Rows of particle-steps per second (best repetition),
+    and what the machine gave two threads just before (machine_probe)."""
+    sim = os.path.join(build, "tools", "dem-sim")
+    machine = machine_probe(build)
+    keys = [(a, threads) for a in (0.0, 1e-3) for threads in (1, 2)]
+    times = {key: dict(lmp_loop=[], lmp_wall=[], ours_loop=[], ours_wall=[]) for key in keys}
+    # Interleaved: in every repetition LAMMPS and dem-sim, one thread and two, dry and cohesive, so
+    # that every row of a case saw the machine in the same states. LAMMPS has no attraction: its dry
+    # run stands beside both dem-sim runs.
+    for _ in range(reps):
+        for threads in (1, 2):
+            l, w = lammps(data_file, rate, steps, threads)
+            for a in (0.0, 1e-3):
+                times[(a, threads)]["lmp_loop"].append(l)
+                times[(a, threads)]["lmp_wall"].append(w)
+            for a in (0.0, 1e-3):
+                l, w = demsim(sim, data_file, rate, steps, threads, a, work)
+                times[(a, threads)]["ours_loop"].append(l)
+                times[(a, threads)]["ours_wall"].append(w)
+    ps = lambda t: n * steps / min(t)
+    rows = []
+    for a, threads in keys:
+        rows.append(dict(label, rate=rate, a=a, threads=threads, machine=machine["vector_speedup"],
+                         **{key: ps(value) for key, value in times[(a, threads)].items()}))
+        r = rows[-1]
+        print(f"{''.join(f'{k} {v} ' for k, v in label.items())}rate {rate:g} a {a:g} threads {threads}: "
+              f"LAMMPS {r['lmp_loop']:.3g} ps/s, dem-sim {r['ours_loop']:.3g} ps/s, "
+              f"ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
+    return rows, machine
+
+
+def atom_count(data_file):
+    """The "N atoms" line of a LAMMPS data file's header."""
+    try:
+        with open(data_file, errors="replace") as f:
+            for line in f:
+                m = re.match(r"\s*(\d+)\s+atoms\b", line)
+                if m:
+                    return int(m.group(1))
+    except OSError as e:
+        sys.exit(f"benchmark: cannot read data file {data_file}: {e.strerror}")
+    sys.exit(f"benchmark: {data_file} is not a LAMMPS data file (no 'N atoms' line)")
+
+
+def given_file_page(data_file, n, rows, steps, reps):
+    """The side-by-side table for a data file the user gave (--data)."""
+    lines = [f"# dem-sim against stock LAMMPS on {os.path.basename(data_file)}", "",
+             f"N = {n}, {steps} steps per run, best of {reps} interleaved repetitions, run from the file by both "
+             "codes (`bench/performance/run.sh BUILD --data FILE`). LAMMPS has no attraction: rows with a = 1e-3 "
+             "compare cohesive dem-sim with the dry LAMMPS run of the same repetitions. \"machine\": what the VM "
+             "gave two threads just before the case (docs/performance.md).", "",
+             "| rate | a | threads | LAMMPS loop ps/s | dem-sim loop ps/s | ratio (loop) | ratio (process) | machine |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['rate']:g} | {r['a']:g} | {r['threads']} | {r['lmp_loop']:.3g} | {r['ours_loop']:.3g} | "
+                     f"{r['ours_loop'] / r['lmp_loop']:.2f} | {r['ours_wall'] / r['lmp_wall']:.2f} | {r['machine']:.2f} |")
+    lines.append("")
+    for rate in sorted({r["rate"] for r in rows}):
+        by = {(r["a"], r["threads"]): r for r in rows if r["rate"] == rate}
+        lines.append(f"- rate {rate:g}: two threads over one {by[(0.0, 2)]['ours_loop'] / by[(0.0, 1)]['ours_loop']:.2f} "
+                     f"(LAMMPS's two ranks {by[(0.0, 2)]['lmp_loop'] / by[(0.0, 1)]['lmp_loop']:.2f}); cohesive over dry "
+                     f"{by[(1e-3, 1)]['ours_loop'] / by[(0.0, 1)]['ours_loop']:.2f}")
+    return "\n".join(lines) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build")
@@ -178,12 +247,40 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
     ap.add_argument("--workdir")
+    ap.add_argument("--data", help="only the side-by-side table, on this LAMMPS data file (a relaxed "
+                                   "configuration of one's own); written to --out, else printed")
+    ap.add_argument("--rates", default="1e-4,1e-3", help="with --data: shear rates, comma-separated")
     args = ap.parse_args()
     build = os.path.abspath(args.build)
     sim = os.path.join(build, "tools", "dem-sim")
     export = os.path.join(build, "tools", "dem-export")
+    for tool in (sim, export):
+        if not os.access(tool, os.X_OK):
+            sys.exit(f"benchmark: {tool} not found: build first (cmake --build {args.build})")
     work = args.workdir or tempfile.mkdtemp(prefix="dem-perf-")
     os.makedirs(work, exist_ok=True)
+    if args.data:
+        try:
+            rates = [float(r) for r in args.rates.split(",")]
+        except ValueError:
+            sys.exit(f"benchmark: --rates {args.rates}: expected numbers separated by commas")
+        n = atom_count(args.data)
+        page_out = args.out if "--out" in sys.argv else None
+        if page_out and os.path.exists(page_out):
+            sys.exit(f"benchmark: {page_out} exists: not overwritten (choose another --out)")
+        steps = 300 if args.quick else args.steps
+        reps = 1 if args.quick else args.reps
+        rows = []
+        for rate in rates:
+            rows += side_by_side(build, os.path.abspath(args.data), n, rate, steps, reps, work, {})[0]
+        page = given_file_page(args.data, n, rows, steps, reps)
+        if page_out:
+            with open(page_out, "w") as f:
+                f.write(page)
+            print(f"wrote {page_out}")
+        else:
+            print(page)
+        return
     n = 2048 if args.quick else 8192
     steps = 300 if args.quick else args.steps
     reps = 1 if args.quick else args.reps
@@ -205,29 +302,9 @@ def main():
         cases = cases[:1]
     probes = []
     for phi, rate in cases:
-        probes.append(machine_probe(build))
-        keys = [(a, threads) for a in (0.0, 1e-3) for threads in (1, 2)]
-        times = {key: dict(lmp_loop=[], lmp_wall=[], ours_loop=[], ours_wall=[]) for key in keys}
-        # Interleaved: in every repetition LAMMPS and dem-sim, one thread and two, dry and
-        # cohesive, so that every row of a case saw the machine in the same states. LAMMPS has
-        # no attraction: its dry run stands beside both dem-sim runs.
-        for _ in range(reps):
-            for threads in (1, 2):
-                l, w = lammps(data[phi], rate, steps, threads)
-                for a in (0.0, 1e-3):
-                    times[(a, threads)]["lmp_loop"].append(l)
-                    times[(a, threads)]["lmp_wall"].append(w)
-                for a in (0.0, 1e-3):
-                    l, w = demsim(sim, data[phi], rate, steps, threads, a, work)
-                    times[(a, threads)]["ours_loop"].append(l)
-                    times[(a, threads)]["ours_wall"].append(w)
-        ps = lambda t: n * steps / min(t)
-        for a, threads in keys:
-            rows.append(dict(phi=phi, rate=rate, a=a, threads=threads, machine=probes[-1]["vector_speedup"],
-                             **{key: ps(value) for key, value in times[(a, threads)].items()}))
-            r = rows[-1]
-            print(f"phi {phi} rate {rate:g} a {a:g} threads {threads}: LAMMPS {r['lmp_loop']:.3g} ps/s, "
-                  f"dem-sim {r['ours_loop']:.3g} ps/s, ratio {r['ours_loop'] / r['lmp_loop']:.2f}", flush=True)
+        case_rows, machine = side_by_side(build, data[phi], n, rate, steps, reps, work, dict(phi=phi))
+        rows += case_rows
+        probes.append(machine)
 
     # A configuration LAMMPS prepared itself (../shared/peers/lammps-shear2d.in, 20000 relaxation
     # steps): particles in LAMMPS's random creation order, as a user's data file may be.

@@ -172,6 +172,25 @@ def main():
         off2 = g["particles/all/box/lees_edwards/offset/value"][0]
         check(abs(off1 - off2) < 1e-12, f"the Lees-Edwards offset survives as the tilt ({off1} vs {off2})")
 
+    # The benchmark's side-by-side mode on a user's own data file: bad input stops it before it runs
+    # anything, with the culprit named, and it never overwrites its --out.
+    bench = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bench",
+                                          "performance", "benchmark.py"), build]
+    r = run(bench + ["--data", "missing.data"])
+    check(r.returncode != 0 and "missing.data" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+          "benchmark --data names a missing data file in one line")
+    with open("notes.txt", "w") as f:
+        f.write("not a data file\n")
+    r = run(bench + ["--data", "notes.txt"])
+    check(r.returncode != 0 and "notes.txt" in r.stderr and "atoms" in r.stderr,
+          "benchmark --data refuses a file without an 'N atoms' line")
+    r = run(bench + ["--data", "state.data", "--rates", "1e-4,fast"])
+    check(r.returncode != 0 and "--rates" in r.stderr, "benchmark --data names malformed --rates")
+    before = digest("notes.txt")
+    r = run(bench + ["--data", "state.data", "--out", "notes.txt"])
+    check(r.returncode != 0 and "notes.txt" in r.stderr and digest("notes.txt") == before,
+          "benchmark --data never overwrites its --out")
+
     if failures:
         print(f"{len(failures)} failed")
         return 1
