@@ -6,6 +6,10 @@
 // steps is frozen; each repetition evaluates the forces and advances the springs as a time step
 // does, then puts the springs back. The time step is timed as Simulation::step() and as
 // Simulation::advance(). The machine is noisy: compare builds interleaved, min of runs.
+// The force evaluation runs on a list built afresh from the warmed-up state, whose kernel order is
+// not the storage order the simulation renumbered to at its last build, so its force writes
+// scatter a little: beyond the caches (N = 65536 after 300 warm-up steps) that alone added half to
+// the line, so judge large systems by the time-step lines.
 #include "libdem/io/lammps_data.hpp"
 #include "libdem/sim/simulation.hpp"
 
