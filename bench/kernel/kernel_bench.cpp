@@ -8,8 +8,9 @@
 // Simulation::advance(). The machine is noisy: compare builds interleaved, min of runs.
 // The force evaluation runs on a list built afresh from the warmed-up state, whose kernel order is
 // not the storage order the simulation renumbered to at its last build, so its force writes
-// scatter a little: beyond the caches (N = 65536 after 300 warm-up steps) that alone added half to
-// the line, so judge large systems by the time-step lines.
+// scatter a little, and it also copies the springs back between repetitions: beyond the caches the
+// line can exceed a whole step (N = 65536: 16 to 18 ns against 15 to 17), so judge large systems by
+// the time-step lines.
 #include "libdem/io/lammps_data.hpp"
 #include "libdem/sim/simulation.hpp"
 
