@@ -245,7 +245,7 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--steps", type=int, default=2000)
-    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
+    ap.add_argument("--out", help="the page (default docs/performance.md; with --data, printed)")
     ap.add_argument("--workdir")
     ap.add_argument("--data", help="only the side-by-side table, on this LAMMPS data file (a relaxed "
                                    "configuration of one's own); written to --out, else printed")
@@ -259,31 +259,29 @@ def main():
             sys.exit(f"benchmark: {tool} not found: build first (cmake --build {args.build})")
     work = args.workdir or tempfile.mkdtemp(prefix="dem-perf-")
     os.makedirs(work, exist_ok=True)
+    steps = 300 if args.quick else args.steps
+    reps = 1 if args.quick else args.reps
     if args.data:
         try:
             rates = [float(r) for r in args.rates.split(",")]
         except ValueError:
             sys.exit(f"benchmark: --rates {args.rates}: expected numbers separated by commas")
         n = atom_count(args.data)
-        page_out = args.out if "--out" in sys.argv else None
-        if page_out and os.path.exists(page_out):
-            sys.exit(f"benchmark: {page_out} exists: not overwritten (choose another --out)")
-        steps = 300 if args.quick else args.steps
-        reps = 1 if args.quick else args.reps
+        if args.out and os.path.exists(args.out):
+            sys.exit(f"benchmark: {args.out} exists: not overwritten (choose another --out)")
         rows = []
         for rate in rates:
             rows += side_by_side(build, os.path.abspath(args.data), n, rate, steps, reps, work, {})[0]
         page = given_file_page(args.data, n, rows, steps, reps)
-        if page_out:
-            with open(page_out, "w") as f:
+        if args.out:
+            with open(args.out, "w") as f:
                 f.write(page)
-            print(f"wrote {page_out}")
+            print(f"wrote {args.out}")
         else:
             print(page)
         return
+    out = args.out or os.path.join(ROOT, "docs", "performance.md")
     n = 2048 if args.quick else 8192
-    steps = 300 if args.quick else args.steps
-    reps = 1 if args.quick else args.reps
 
     data = {}
     for phi in (0.80, 0.75):
@@ -404,7 +402,7 @@ def main():
         (l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
     lmp_version = subprocess.run(["lmp", "-h"], capture_output=True, text=True).stdout.splitlines()
     lmp_version = next((l.strip() for l in lmp_version if l.startswith("Large-scale")), "lammps (Debian)")
-    with open(args.out, "w") as f:
+    with open(out, "w") as f:
         f.write(f"""# Performance
 
 Regenerate this page with `bench/performance/run.sh build` (about 5 minutes; `--quick` for a smoke
@@ -470,7 +468,7 @@ is the whole command. These machines are noisy: compare within a row.
                   f"runs longer than this {output['steps']}-step one\n")
         f.write("\n" + targets_section(rows, scaling, effect_rows))
         f.write(WHERE_THE_TIME_GOES)
-    print(f"wrote {args.out}")
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":
