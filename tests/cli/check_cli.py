@@ -190,6 +190,9 @@ def main():
     r = run(bench + ["--data", "state.data", "--out", "notes.txt"])
     check(r.returncode != 0 and "notes.txt" in r.stderr and digest("notes.txt") == before,
           "benchmark --data never overwrites its --out")
+    r = run(bench + ["--data", "state.data", "--out=notes.txt", "--quick", "--rates", "1e-4"])
+    check(r.returncode != 0 and "notes.txt" in r.stderr and digest("notes.txt") == before,
+          "benchmark --data never overwrites its --out=PAGE either")
 
     if failures:
         print(f"{len(failures)} failed")
