@@ -29,17 +29,19 @@ KickFactors kickFactors(const Particles& p, double dt) {
 }
 
 DriftOutcome DriftOutcome::merged(const DriftOutcome& other) const {
-    return {finite && other.finite, std::max(max_displacement_sq, other.max_displacement_sq)};
+    return {finite && other.finite, spread.merged(other.spread)};
 }
 
 DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
-                        const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
-                        double* ref_y, bool pending_half_kick, std::size_t begin, std::size_t end) {
+                        const KickFactors& k, const LeesEdwardsBox& box,
+                        const DisplacementReferences& refs, bool pending_half_kick,
+                        std::size_t begin, std::size_t end) {
     using simd::Reg;
     using simd::RegMask;
     constexpr int W = 8; // one register of particles
     const std::size_t full = begin + (end - begin) / W * W;
     const double dt = k.dt;
+    const double e = box.strain() - refs.strain_at_build; // strain since the list's build
     const double xlo = box.xlo(), xhi = box.xlo() + box.lx();
     const double ylo = box.ylo(), yhi = box.ylo() + box.ly();
     const double* __restrict fx = forces.fx.data();
@@ -47,15 +49,19 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
     const double* __restrict torque = forces.torque.data();
     const double* __restrict kv = k.velocity.data();
     const double* __restrict ks = k.spin.data();
+    const double* ref_x = refs.sheared_x; // moved below by refs.shift
+    const double* ref_y = refs.y;
     constexpr double kLargest = std::numeric_limits<double>::max();
+    constexpr double kInf = std::numeric_limits<double>::infinity();
     enum Field { X, Y, OMEGA, VY, VX, RADIUS, MASS, RADIUS_OMEGA }; // ParticleRecord's order
 
     // Branch-free, a register of particles at a time (records in, transposed to fields, and back);
-    // a wrap moves a particle and its reference alike, so the displacement is measured before it.
-    // The few that left the cell are wrapped after. Every combination (or, max) of the lanes is
-    // order-independent.
+    // a wrap moves a particle and its references alike (the displacement is measured before it).
+    // The few that left the cell are wrapped after. Every combination (or, min, max) of the lanes
+    // is order-independent.
     RegMask non_finite{}, outside{};
-    Reg max_sq{};
+    Reg lo_x = Reg{} + kInf, hi_x = Reg{} - kInf;
+    Reg lo_y = lo_x, hi_y = hi_x;
     for (std::size_t i = begin; i < full; i += W) {
         Reg f[8];
         simd::loadFields(records + i, f);
@@ -77,16 +83,20 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
         const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
         non_finite |= ~(simd::abs(sum) <= kLargest);
         outside |= (f[X] < xlo) | (f[X] >= xhi) | (f[Y] < ylo) | (f[Y] >= yhi);
-        const Reg dx = f[X] - simd::loadReg(ref_x + i), dy = f[Y] - simd::loadReg(ref_y + i);
-        const Reg d2 = dx * dx + dy * dy;
-        max_sq = max_sq < d2 ? d2 : max_sq;
+        const Reg dux = (f[X] - e * f[Y]) - simd::loadReg(ref_x + i);
+        const Reg duy = f[Y] - simd::loadReg(ref_y + i);
+        lo_x = dux < lo_x ? dux : lo_x;
+        hi_x = dux > hi_x ? dux : hi_x;
+        lo_y = duy < lo_y ? duy : lo_y;
+        hi_y = duy > hi_y ? duy : hi_y;
     }
     bool any_non_finite = false, any_outside = false;
-    double largest_sq = 0.0;
+    DisplacementSpread spread;
     for (int l = 0; l < W; ++l) {
         any_non_finite = any_non_finite || non_finite[l] != 0;
         any_outside = any_outside || outside[l] != 0;
-        largest_sq = std::max(largest_sq, max_sq[l]);
+        spread.include(lo_x[l], lo_y[l]);
+        spread.include(hi_x[l], hi_y[l]);
     }
     for (std::size_t i = full; i < end; ++i) { // the last partial register, one by one
         simd::ParticleRecord& r = records[i];
@@ -104,31 +114,29 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
         any_non_finite =
             any_non_finite || !(std::fabs(r.x + r.y + r.vx + r.vy + r.omega) <= kLargest);
         any_outside = any_outside || r.x < xlo || r.x >= xhi || r.y < ylo || r.y >= yhi;
-        const double dx = r.x - ref_x[i], dy = r.y - ref_y[i];
-        largest_sq = std::max(largest_sq, dx * dx + dy * dy);
+        spread.include((r.x - e * r.y) - ref_x[i], r.y - ref_y[i]);
     }
     if (any_outside && !any_non_finite) {
         for (std::size_t i = begin; i < end; ++i) {
             simd::ParticleRecord& r = records[i];
             if (r.x >= xlo && r.x < xhi && r.y >= ylo && r.y < yhi) continue;
             const LeesEdwardsBox::Shift s = box.wrap(r.x, r.y, r.vx);
-            ref_x[i] += s.dx;
-            ref_y[i] += s.dy;
+            refs.shift(i, s.dx, s.dy, e);
         }
     }
-    return {!any_non_finite, largest_sq};
+    return {!any_non_finite, spread};
 }
 
 DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
-                           const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
-                           double* ref_y, bool pending_half_kick) {
+                           const KickFactors& k, const LeesEdwardsBox& box,
+                           const DisplacementReferences& refs, bool pending_half_kick) {
     DriftOutcome all;
 #pragma omp parallel
     {
         const parallel::Range mine = parallel::blockParticles(forces.size(), omp_get_thread_num(),
                                                               omp_get_num_threads(), simd::kLanes);
-        const DriftOutcome part = driftRange(records, forces, k, box, ref_x, ref_y,
-                                             pending_half_kick, mine.begin, mine.end);
+        const DriftOutcome part =
+            driftRange(records, forces, k, box, refs, pending_half_kick, mine.begin, mine.end);
 #pragma omp critical
         all = all.merged(part);
     }

@@ -3,6 +3,7 @@
 // v += (dt/2) f/m; x += dt v; omega += (dt/2) tau/I before the force evaluation, and
 // v += (dt/2) f/m; omega += (dt/2) tau/I after it. I = m r^2 / 2. Units: sqrt(m0/kn) for dt.
 #include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/neighbor/sheared_displacement.hpp"
 #include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
@@ -22,8 +23,8 @@ KickFactors kickFactors(const Particles& p, double dt);
 
 /// What the first half of a step found, for the checks that follow it.
 struct DriftOutcome {
-    bool finite = true;               ///< every x, y, vx, vy, omega is finite
-    double max_displacement_sq = 0.0; ///< largest |x - reference|^2
+    bool finite = true;        ///< every x, y, vx, vy, omega is finite
+    DisplacementSpread spread; ///< of the sheared-frame displacements from the references
     /// The outcome of two parts of the particles together (order-independent).
     DriftOutcome merged(const DriftOutcome& other) const;
 };
@@ -31,18 +32,20 @@ struct DriftOutcome {
 /// The start of a step, in one pass over the pair kernel's records (which carry the dynamic state
 /// between samples: x, y, vx, vy, omega of particle i in records[i], its radius and mass beside):
 /// the previous step's second half-kick when it was left pending (`pending_half_kick`), the first
-/// half-kick and drift with the forces in `forces` (fx, fy, torque), the largest squared
-/// displacement from the references `ref_x`, `ref_y`, and the periodic wrap into `box` (moving
-/// each wrapped particle's reference with it). The two half-kicks stay two roundings, as in
-/// LAMMPS. Nothing is wrapped when a value is not finite (the caller reports the particle).
+/// half-kick and drift with the forces in `forces` (fx, fy, torque), the spread of the
+/// sheared-frame displacements from the references `refs` (see sheared_displacement.hpp), and the
+/// periodic wrap into `box` (moving each wrapped particle's references with it). The two half-kicks
+/// stay two roundings, as in LAMMPS. Nothing is wrapped when a value is not finite (the caller
+/// reports the particle).
 DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
-                           const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
-                           double* ref_y, bool pending_half_kick);
+                           const KickFactors& k, const LeesEdwardsBox& box,
+                           const DisplacementReferences& refs, bool pending_half_kick);
 /// kickDriftWrap for the particles [begin, end) alone (begin a multiple of 8), for a thread of a
 /// team that has split them: it reads and writes nothing outside its range.
 DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
-                        const KickFactors& k, const LeesEdwardsBox& box, double* ref_x,
-                        double* ref_y, bool pending_half_kick, std::size_t begin, std::size_t end);
+                        const KickFactors& k, const LeesEdwardsBox& box,
+                        const DisplacementReferences& refs, bool pending_half_kick,
+                        std::size_t begin, std::size_t end);
 /// Second half-kick, with the forces of the new positions.
 void kick(Particles& p, const KickFactors& k);
 

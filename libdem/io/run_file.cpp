@@ -107,6 +107,8 @@ void createNeighborListSeries(hid_t checkpoints, std::size_t n) {
     h5::Series::create(checkpoints, "list_build_step", H5T_NATIVE_INT64, {}, 64);
     h5::Series::create(checkpoints, "list_build_box", H5T_NATIVE_DOUBLE, {2}, 64);
     h5::Series::create(checkpoints, "list_positions", H5T_NATIVE_DOUBLE, {n, 4}, 1);
+    // 1.2: the skin criterion's sheared-frame references.
+    h5::Series::create(checkpoints, "list_sheared_reference_x", H5T_NATIVE_DOUBLE, {n}, 1);
 }
 
 } // namespace
@@ -326,6 +328,10 @@ void RunFileWriter::openSeries() {
         for (const char* name : {"list_build_box", "list_positions"})
             checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
     }
+    // 1.2: likewise, a 1.1 file keeps its layout (restarts from its checkpoints build afresh).
+    if (h5::exists(f, cp + "list_sheared_reference_x"))
+        checkpoint_series_["list_sheared_reference_x"] =
+            h5::Series::open(f, cp + "list_sheared_reference_x", H5T_NATIVE_DOUBLE);
     event_series_["step"] = h5::Series::open(f, "/events/step", H5T_NATIVE_INT64);
     event_series_["time"] = h5::Series::open(f, "/events/time", H5T_NATIVE_DOUBLE);
     for (const char* name : kEventStrings)
@@ -421,6 +427,11 @@ void RunFileWriter::appendNeighborList(const NeighborList::BuildRecord& list) {
         positions[4 * i + 3] = list.ref_y[i];
     }
     cs.at("list_positions").append(positions.data());
+    if (cs.count("list_sheared_reference_x")) {
+        if (list.sheared_ref_x.size() != n_)
+            throw h5::H5Error(path_ + ": neighbour-list record without sheared-frame references");
+        cs.at("list_sheared_reference_x").append(list.sheared_ref_x.data());
+    }
 }
 
 std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunParameters& params) {
@@ -643,6 +654,15 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
                 r.y[i] = lp[4 * i + 1];
                 r.ref_x[i] = lp[4 * i + 2];
                 r.ref_y[i] = lp[4 * i + 3];
+            }
+            if (h5::exists(f, cp + "list_sheared_reference_x")) {
+                r.sheared_ref_x = h5::readDoubleRows(f, cp + "list_sheared_reference_x", k, 1);
+                if (r.sheared_ref_x.size() != n)
+                    throw h5::H5Error(where + ": sheared-frame references have the wrong shape");
+                for (double v : r.sheared_ref_x)
+                    if (!std::isfinite(v))
+                        throw h5::H5Error(where +
+                                          " has non-finite sheared-frame references (damaged?)");
             }
             c.neighbor_list = std::move(r);
         }

@@ -20,29 +20,27 @@ NeighborList::NeighborList(double max_range, double skin, bool keep_history, dou
 
 bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) const {
     if (builds_ == 0 || ref_x_.size() != p.size()) return true;
-    double max_sq = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_sq)
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const double dx = p.x[i] - ref_x_[i];
-        const double dy = p.y[i] - ref_y_[i];
-        max_sq = std::max(max_sq, dx * dx + dy * dy);
-    }
-    return needsRebuildAfter(max_sq, box);
+    const double e = box.strain() - build_strain_;
+    DisplacementSpread spread;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        spread.include((p.x[i] - e * p.y[i]) - sheared_ref_x_[i], p.y[i] - ref_y_[i]);
+    return needsRebuildAfter(spread, box);
 }
 
-double NeighborList::approachBound(double max_displacement_sq, const LeesEdwardsBox& box) const {
-    // Pairs across the y boundary also slide by the change of the image offset.
-    const double offset_change = std::abs(box.strain() * box.ly() - ref_unwrapped_offset_);
-    return 2.0 * std::sqrt(max_displacement_sq) + offset_change;
+double NeighborList::approachBound(const DisplacementSpread& spread,
+                                   const LeesEdwardsBox& box) const {
+    const double e = std::abs(box.strain() - build_strain_);
+    return e * listRange() + (1.0 + e) * spread.diameter();
 }
 
-bool NeighborList::needsRebuildAfter(double max_displacement_sq, const LeesEdwardsBox& box) const {
-    return builds_ == 0 || approachBound(max_displacement_sq, box) > skin_;
+bool NeighborList::needsRebuildAfter(const DisplacementSpread& spread,
+                                     const LeesEdwardsBox& box) const {
+    return builds_ == 0 || !(approachBound(spread, box) <= skin_);
 }
 
-bool NeighborList::advance(double max_displacement_sq, const LeesEdwardsBox& box) {
-    if (needsRebuildAfter(max_displacement_sq, box)) return true;
-    approach_ = std::max(approach_, approachBound(max_displacement_sq, box));
+bool NeighborList::advance(const DisplacementSpread& spread, const LeesEdwardsBox& box) {
+    if (needsRebuildAfter(spread, box)) return true;
+    approach_ = std::max(approach_, approachBound(spread, box));
     return false;
 }
 
@@ -356,7 +354,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     build_strain_ = box.strain();
     ref_x_ = p.x;
     ref_y_ = p.y;
-    ref_unwrapped_offset_ = box.strain() * box.ly();
+    sheared_ref_x_ = p.x;
     ++builds_;
 }
 
@@ -365,7 +363,7 @@ std::vector<std::uint32_t> NeighborList::renumberToKernelOrder() {
     std::vector<std::uint32_t> old_of(order_.begin(), order_.begin() + static_cast<long>(n));
     std::vector<double>& scratch = scratch_.renumbered;
     scratch.resize(n);
-    for (std::vector<double>* v : {&ref_x_, &ref_y_, &build_x_, &build_y_}) {
+    for (std::vector<double>* v : {&ref_x_, &ref_y_, &sheared_ref_x_, &build_x_, &build_y_}) {
         for (std::size_t k = 0; k < n; ++k)
             scratch[k] = (*v)[old_of[k]];
         v->swap(scratch);
@@ -378,17 +376,25 @@ std::vector<std::uint32_t> NeighborList::renumberToKernelOrder() {
 }
 
 NeighborList::BuildRecord NeighborList::buildRecord() const {
-    return {build_step_, build_offset_, build_strain_, build_x_, build_y_, ref_x_, ref_y_};
+    return {build_step_, build_offset_, build_strain_, build_x_,
+            build_y_,    ref_x_,        ref_y_,        sheared_ref_x_};
 }
 
 void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
                            const BuildRecord& record) {
     const std::size_t n = p.size();
     if (record.x.size() != n || record.y.size() != n || record.ref_x.size() != n ||
-        record.ref_y.size() != n)
+        record.ref_y.size() != n ||
+        (!record.sheared_ref_x.empty() && record.sheared_ref_x.size() != n))
         throw std::invalid_argument("neighbour-list record holds " +
                                     std::to_string(record.x.size()) + " positions for " +
                                     std::to_string(n) + " particles");
+    if (record.sheared_ref_x.empty()) {
+        // The skin criterion's references are unknown: a list built now is exact.
+        position_.clear();
+        build(p, box);
+        return;
+    }
     Particles at_build = p;
     at_build.x = record.x;
     at_build.y = record.y;
@@ -399,6 +405,7 @@ void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
     build(at_build, box_at_build);
     ref_x_ = record.ref_x;
     ref_y_ = record.ref_y;
+    sheared_ref_x_ = record.sheared_ref_x;
     // How far pairs have closed in since the build is not recorded: assume the most the skin
     // allows (the kernel then visits every slot that may interact; the bits do not change).
     approach_ = skin_;

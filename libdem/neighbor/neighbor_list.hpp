@@ -15,6 +15,7 @@
 // sums the same terms in the same order. The tangential springs live beside the entries and are
 // carried across rebuilds by matching pairs.
 #include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/neighbor/sheared_displacement.hpp"
 #include "libdem/simd/lanes.hpp"
 #include "libdem/state/particles.hpp"
 
@@ -40,19 +41,20 @@ public:
     /// within that plus the skin (as LAMMPS's per-type cutoffs); 0: every pair up to max_range.
     NeighborList(double max_range, double skin, bool keep_history, double range_factor = 0.0);
 
-    /// True when a particle may have entered the interaction range since the last build:
-    /// twice the largest displacement plus the Lees-Edwards offset change exceeds the skin.
+    /// True when a pair may have closed in by more than the skin since the last build (the bound
+    /// of sheared_displacement.hpp on the sheared-frame displacements from the references).
     bool needsRebuild(const Particles& p, const LeesEdwardsBox& box) const;
 
-    /// The same criterion, given the largest squared displacement from the references (which
-    /// the integrator's drift pass measures on its way).
-    bool needsRebuildAfter(double max_displacement_sq, const LeesEdwardsBox& box) const;
+    /// The same criterion, given the spread of the displacements (which the integrator's drift
+    /// pass measures on its way).
+    bool needsRebuildAfter(const DisplacementSpread& spread, const LeesEdwardsBox& box) const;
     /// needsRebuildAfter, and when the list stays, remember how far pairs may have closed in since
     /// the build (for reachableSlots).
-    bool advance(double max_displacement_sq, const LeesEdwardsBox& box);
-    /// How far two particles may have closed in since the build, given the largest squared
-    /// displacement: twice the displacement plus the Lees-Edwards offset change.
-    double approachBound(double max_displacement_sq, const LeesEdwardsBox& box) const;
+    bool advance(const DisplacementSpread& spread, const LeesEdwardsBox& box);
+    /// How far two particles may have closed in since the build, given the spread of the
+    /// sheared-frame displacements: |e| listRange() + (1 + |e|) spread.diameter(), e the strain
+    /// since the build.
+    double approachBound(const DisplacementSpread& spread, const LeesEdwardsBox& box) const;
     /// The largest approach bound advance() has remembered since the build.
     double approach() const { return approach_; }
     /// advance()'s memory, for a team of threads that ran steps on its own copy of it.
@@ -75,8 +77,9 @@ public:
         return s;
     }
     /// Displacement references by storage index, for that pass to read and move with wraps.
-    double* referenceX() { return ref_x_.data(); }
-    double* referenceY() { return ref_y_.data(); }
+    DisplacementReferences references() {
+        return {sheared_ref_x_.data(), ref_y_.data(), ref_x_.data(), build_strain_};
+    }
 
     /// Rebuild from the current positions; histories of pairs present in both lists are kept.
     void build(const Particles& p, const LeesEdwardsBox& box);
@@ -92,13 +95,18 @@ public:
     /// list (and summation order) the interrupted run was using.
     struct BuildRecord {
         std::int64_t step = 0;
-        double offset = 0.0;              ///< box offset at the build
-        double strain = 0.0;              ///< box strain at the build
-        std::vector<double> x, y;         ///< positions at the build, by storage index
-        std::vector<double> ref_x, ref_y; ///< skin-criterion references now, by storage index
+        double offset = 0.0;      ///< box offset at the build
+        double strain = 0.0;      ///< box strain at the build
+        std::vector<double> x, y; ///< positions at the build, by storage index
+        /// The build positions moved with every periodic wrap since, by storage index.
+        std::vector<double> ref_x, ref_y;
+        /// The skin criterion's sheared-frame x references (DisplacementReferences::sheared_x);
+        /// empty where unrecorded (a file of schema 1.1): restore() then builds afresh.
+        std::vector<double> sheared_ref_x;
     };
     BuildRecord buildRecord() const;
-    /// Rebuild the list a BuildRecord describes (springs start at zero: import them after).
+    /// Rebuild the list a BuildRecord describes (springs start at zero: import them after); one
+    /// without sheared-frame references gets a list built from the current positions instead.
     /// Throws std::invalid_argument when the record does not fit the particles.
     void restore(const Particles& p, const LeesEdwardsBox& box, const BuildRecord& record);
 
@@ -207,8 +215,7 @@ private:
     std::vector<double> build_x_, build_y_;
     std::int64_t build_step_ = 0;
     double build_offset_ = 0.0, build_strain_ = 0.0;
-    std::vector<double> ref_x_, ref_y_;
-    double ref_unwrapped_offset_ = 0.0; ///< rate * Ly * t at the last build
+    std::vector<double> ref_x_, ref_y_, sheared_ref_x_; ///< see DisplacementReferences
     std::int64_t builds_ = 0;
 };
 

@@ -208,6 +208,7 @@ void Simulation::restoreNeighborList(const NeighborList::BuildRecord& record) {
         internal.y[k] = record.y[m];
         internal.ref_x[k] = record.ref_x[m];
         internal.ref_y[k] = record.ref_y[m];
+        if (!record.sheared_ref_x.empty()) internal.sheared_ref_x[k] = record.sheared_ref_x[m];
     }
     list_.restore(particles_, box_, internal);
     adoptKernelOrder();
@@ -222,6 +223,7 @@ NeighborList::BuildRecord Simulation::neighborListRecord() const {
         out.y[m] = internal.y[k];
         out.ref_x[m] = internal.ref_x[k];
         out.ref_y[m] = internal.ref_y[k];
+        out.sheared_ref_x[m] = internal.sheared_ref_x[k];
     }
     return out;
 }
@@ -278,9 +280,8 @@ void Simulation::step(bool sample) {
     absorbChanges();
     stateChanged();
     box_.setStep(box_.step() + 1);
-    const DriftOutcome drift =
-        kickDriftWrap(records_.data(), particles_, kick_factors_, box_, list_.referenceX(),
-                      list_.referenceY(), half_kick_pending_);
+    const DriftOutcome drift = kickDriftWrap(records_.data(), particles_, kick_factors_, box_,
+                                             list_.references(), half_kick_pending_);
     half_kick_pending_ = false;
     soa_current_ = false;
     finishStep(drift, sample);
@@ -291,7 +292,7 @@ void Simulation::finishStep(const DriftOutcome& drift, bool sample) {
         syncParticles();
         checkFinite();
     }
-    if (list_.advance(drift.max_displacement_sq, box_)) rebuildList();
+    if (list_.advance(drift.spread, box_)) rebuildList();
     evaluate(sample, true);
     if (sample) {
         syncParticles();
@@ -367,6 +368,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         simd::ParticleRecord* records = records_.data();
         LeesEdwardsBox box = box_; // every thread advances its own copy alike
         double approach = list_.approach();
+        const DisplacementReferences references = list_.references(); // each its own range
         bool pending_half_kick = half_kick_pending_;
         std::int64_t done = 0;
         bool interrupted = false;
@@ -379,9 +381,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             const unsigned parity = static_cast<unsigned>(done & 1);
             const auto drift_start = std::chrono::steady_clock::now();
             box.setStep(box.step() + 1);
-            own.drift[parity] =
-                driftRange(records, particles_, kick_factors_, box, list_.referenceX(),
-                           list_.referenceY(), pending_half_kick, mine.begin, mine.end);
+            own.drift[parity] = driftRange(records, particles_, kick_factors_, box, references,
+                                           pending_half_kick, mine.begin, mine.end);
             pending_half_kick = true;
             if (team > 1) halo_.pack(t, records, team, parity);
             const auto drift_end = std::chrono::steady_clock::now();
@@ -393,11 +394,11 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             for (int u = 0; u < team; ++u)
                 all = all.merged(shared[static_cast<std::size_t>(u)].drift[parity]);
             // The same decision on every thread: they leave the loop together.
-            if (!all.finite || list_.needsRebuildAfter(all.max_displacement_sq, box)) {
+            if (!all.finite || list_.needsRebuildAfter(all.spread, box)) {
                 interrupted = true;
                 break;
             }
-            approach = std::max(approach, list_.approachBound(all.max_displacement_sq, box));
+            approach = std::max(approach, list_.approachBound(all.spread, box));
             const auto kernel_start = std::chrono::steady_clock::now();
             if (team > 1) halo_.unpack(t, records, parity);
             force_field_.computeBlocks(records_, particles_, box, list_, nullptr, true,

@@ -4,9 +4,11 @@
 #   run-schema-1.0.h5: dem2d 0.1.0, schema 1.0
 #   run-schema-1.1.h5: dem2d 0.1.0 with the SIMD kernel, schema 1.1 (checkpoints hold the
 #                      neighbour-list record)
+#   run-schema-1.2.h5: dem2d 0.1.0 with the sheared-frame skin criterion, schema 1.2 (checkpoints
+#                      hold its references)
 set -euo pipefail
 B=${1:?usage: make-frozen-sample.sh BUILD_DIR}
-out=run-schema-1.1.h5
+out=run-schema-1.2.h5
 "$B/tools/dem-sim" --N 32 --phi 0.8 --attraction 1e-3 --shear-rate 1e-2 --steps 100 --relax-ke 1e-4 \
   --sample-interval 25 --frame-interval 50 --checkpoint-interval 50 --out "$out" -q
 "$B/tools/dem-sim" --restart "$out" --steps 150 -q

@@ -110,13 +110,43 @@ TEST(UnitFrozenSample, ReadsSchema11NeighborListRecords) {
             const double dx = c.particles.x[i] - r.ref_x[i], dy = c.particles.y[i] - r.ref_y[i];
             EXPECT_LT(2.0 * std::sqrt(dx * dx + dy * dy), c.parameters.skin);
         }
+        EXPECT_TRUE(r.sheared_ref_x.empty()) << "1.1 has no sheared-frame references";
     }
 }
 
-// Guards: a 1.1 checkpoint restores its list and continues to the next checkpoint (to round-off
-// for later versions' arithmetic; this version's replay is bitwise, see --verify).
-TEST(UnitFrozenSample, Schema11CheckpointRestoresListAndContinues) {
+// Guards: a 1.1 checkpoint continues to the next checkpoint (to round-off) on the list that its
+// record's want of sheared-frame references makes restore() build afresh.
+TEST(UnitFrozenSample, Schema11CheckpointContinuesOnAFreshList) {
     dem::RunFileReader file(kSample11);
+    EXPECT_LT(continuationError(file, 2, 3, true), 1e-12);
+}
+
+const std::string kSample12 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.2.h5";
+
+// Guards: the 1.2 sample reads, with the sheared-frame references of every checkpoint, which put
+// the checkpoint within the skin criterion of sheared_displacement.hpp; its checkpoints restore
+// their lists and continue (to round-off for later versions' arithmetic; this version's replay
+// is bitwise, see --verify).
+TEST(UnitFrozenSample, ReadsSchema12ShearedFrameReferencesAndContinues) {
+    dem::RunFileReader file(kSample12);
+    EXPECT_EQ(file.version().major, 1);
+    EXPECT_EQ(file.version().minor, 2);
+    ASSERT_EQ(file.checkpointSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
+    for (std::size_t k = 0; k < file.checkpointSteps().size(); ++k) {
+        const dem::Checkpoint c = file.checkpoint(k);
+        ASSERT_TRUE(c.neighbor_list.has_value()) << "checkpoint " << k;
+        const dem::NeighborList::BuildRecord& r = *c.neighbor_list;
+        ASSERT_EQ(r.sheared_ref_x.size(), c.particles.size());
+        const double e = c.box.strain() - r.strain;
+        dem::DisplacementSpread spread;
+        for (std::size_t i = 0; i < r.x.size(); ++i)
+            spread.include((c.particles.x[i] - e * c.particles.y[i]) - r.sheared_ref_x[i],
+                           c.particles.y[i] - r.ref_y[i]);
+        EXPECT_LT(spread.diameter(), c.parameters.skin) << "checkpoint " << k;
+        if (k == 0) {
+            EXPECT_EQ(spread.diameter(), 0.0) << "references at the build";
+        }
+    }
     EXPECT_LT(continuationError(file, 2, 3, true), 1e-12);
 }
 

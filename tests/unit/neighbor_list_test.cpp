@@ -4,6 +4,7 @@
 #include "dem_test_support.hpp"
 
 #include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/integrate/velocity_verlet.hpp"
 #include "libdem/neighbor/hilbert_curve.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/state/particles.hpp"
@@ -221,37 +222,200 @@ TEST(UnitNeighborList, MatchesBruteForceOnShearedBoxes) {
     EXPECT_EQ(configurations, 4 * 6 * 3);
 }
 
-// Guards the rebuild criterion: a displacement beyond skin/2, or an offset change beyond the skin.
-TEST(UnitNeighborList, NeedsRebuildAfterHalfSkinDisplacementOrOffsetSlide) {
+// Guards the rebuild criterion on the sheared-frame displacements dU (sheared_displacement.hpp):
+// pairs close in by at most the spread of dU, so one particle may move by almost the skin, two in
+// opposite directions by half of it each; a drift of the whole system does not count, nor does a
+// flow that follows the shear, but particles at rest in a shearing box move by -e y in that frame.
+TEST(UnitNeighborList, NeedsRebuildWhenTheShearedFrameDisplacementsSpreadBeyondTheSkin) {
     const BoxSpec b{23.7, 19.3, 0.0, 0.0};
     const double rate = 0.01, dt = 1e-3;
     dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
     dem::Particles p = randomParticles(300, b, 5);
+    const dem::Particles at_build = p;
     dem::NeighborList list(kMaxRange, kSkin, false);
     EXPECT_TRUE(list.needsRebuild(p, box)) << "an unbuilt list is never valid";
     list.build(p, box);
     EXPECT_FALSE(list.needsRebuild(p, box));
 
-    const double x0 = p.x[17], y0 = p.y[17];
-    p.x[17] = x0 + 0.45 * kSkin * 0.6;
-    p.y[17] = y0 - 0.45 * kSkin * 0.8;
-    EXPECT_FALSE(list.needsRebuild(p, box)) << "moved by 0.45 skin";
-    p.x[17] = x0 + 0.55 * kSkin * 0.6;
-    p.y[17] = y0 - 0.55 * kSkin * 0.8;
-    EXPECT_TRUE(list.needsRebuild(p, box)) << "moved by 0.55 skin";
-    p.x[17] = x0;
-    p.y[17] = y0;
-    EXPECT_FALSE(list.needsRebuild(p, box));
+    auto move = [&](std::size_t i, double distance, double sign) {
+        p.x[i] = at_build.x[i] + sign * distance * 0.6;
+        p.y[i] = at_build.y[i] - sign * distance * 0.8;
+    };
+    move(17, 0.95 * kSkin, 1.0);
+    EXPECT_FALSE(list.needsRebuild(p, box)) << "one particle moved by 0.95 skin";
+    move(17, 1.05 * kSkin, 1.0);
+    EXPECT_TRUE(list.needsRebuild(p, box)) << "one particle moved by 1.05 skin";
+    move(17, 0.45 * kSkin, 1.0);
+    move(18, 0.45 * kSkin, -1.0);
+    EXPECT_FALSE(list.needsRebuild(p, box)) << "two moved apart by 0.45 skin each";
+    move(18, 0.6 * kSkin, -1.0);
+    EXPECT_TRUE(list.needsRebuild(p, box)) << "two moved apart by 0.45 and 0.6 skin";
+    p = at_build;
+    for (std::size_t i = 0; i < p.size(); ++i) { // the whole system, by 10 skins (no wrap)
+        p.x[i] += 10.0 * kSkin;
+        p.y[i] += 0.5 * kSkin;
+    }
+    EXPECT_FALSE(list.needsRebuild(p, box)) << "a drift of everyone closes in no pair";
+    p = at_build;
 
-    // The image row slides by rate Ly dt per step: 0.9 skin of sliding is fine, 1.1 skin is not.
-    const double slide_per_step = rate * b.ly * dt;
+    // Particles at rest while the image row slides by rate Ly dt per step: in the sheared frame
+    // they move by -e y, which spreads over e times the height they span (about Ly).
+    double y_min = p.y[0], y_max = p.y[0];
+    for (double y : p.y) {
+        y_min = std::min(y_min, y);
+        y_max = std::max(y_max, y);
+    }
+    const double span = (y_max - y_min) / b.ly, slide_per_step = rate * b.ly * dt;
     box.setStep(static_cast<std::int64_t>(0.9 * kSkin / slide_per_step));
     EXPECT_FALSE(list.needsRebuild(p, box));
-    box.setStep(static_cast<std::int64_t>(1.1 * kSkin / slide_per_step));
+    box.setStep(static_cast<std::int64_t>(1.1 * kSkin / (span * slide_per_step)));
     EXPECT_TRUE(list.needsRebuild(p, box));
+    // The same strain, 1.1 skins of slide, with everyone carried by the shear (x += e y): no
+    // pair has closed in by more than e times its listing range.
+    const double e = box.strain();
+    ASSERT_GT(e * b.ly, kSkin);
+    ASSERT_LT(e * list.listRange(), 0.5 * kSkin);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        p.x[i] = at_build.x[i] + e * (at_build.y[i] - b.ylo); // unwrapped, as the references
+    EXPECT_FALSE(list.needsRebuild(p, box)) << "an affine flow needs no rebuild";
+    // ... and the list built there is exact.
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.x[i] >= b.xlo + b.lx) p.x[i] -= b.lx;
     list.build(p, box);
     EXPECT_FALSE(list.needsRebuild(p, box));
     expectExactList(list, box, p);
+}
+
+/// Pairs (i < j) closer than `range` in some Lees-Edwards image, independently of the list's
+/// code: each of the three image rows, the x distance folded into [-Lx/2, Lx/2].
+std::vector<std::pair<std::size_t, std::size_t>>
+pairsWithin(const dem::LeesEdwardsBox& box, const dem::Particles& p, double range) {
+    std::vector<std::pair<std::size_t, std::size_t>> out;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j)
+            for (int ky = -1; ky <= 1; ++ky) {
+                const double dy = p.y[i] - p.y[j] - ky * box.ly();
+                if (std::abs(dy) >= range) continue;
+                double dx = p.x[i] - p.x[j] - ky * box.offset();
+                dx -= box.lx() * std::nearbyint(dx / box.lx());
+                if (dx * dx + dy * dy < range * range) {
+                    out.emplace_back(i, j);
+                    break;
+                }
+            }
+    return out;
+}
+
+// Guards the skin criterion in motion: the drift pass moves disks with a shear flow plus
+// non-affine motion through many wraps across every boundary, the list is rebuilt only when
+// advance() asks, and at every step every pair within its interaction range is in the list, in a
+// slot the kernel reads (interactingRow), by brute force. The list lives as long as the
+// non-affine motion allows: on raw displacements the top and bottom rows, 2 rate Ly/2 apart,
+// and the image slide would force a rebuild about every 16 steps here.
+TEST(UnitNeighborList, NoInteractingPairIsMissedWhileAShearFlowCarriesDisksThroughWraps) {
+    const BoxSpec b{23.7, 19.3, -1.3, 2.1};
+    const double rate = 0.05, dt = 0.01;
+    dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
+    box.setOrigin(b.xlo, b.ylo);
+    dem::Particles p = randomParticles(300, b, 17);
+    const std::size_t n = p.size();
+    std::mt19937_64 rng(4);
+    std::uniform_real_distribution<double> noise(-1.0, 1.0);
+    const double y_mid = b.ylo + 0.5 * b.ly;
+    std::vector<dem::simd::ParticleRecord> rec(n);
+    for (std::size_t i = 0; i < n; ++i)
+        rec[i] = {p.x[i],
+                  p.y[i],
+                  0.0,
+                  0.08 * noise(rng),
+                  rate * (p.y[i] - y_mid) + 0.01 * noise(rng),
+                  p.radius[i],
+                  p.mass[i],
+                  0.0};
+    dem::Particles no_forces = p; // zero forces: the flow goes on as set
+    no_forces.fx.assign(n, 0.0);
+    no_forces.fy.assign(n, 0.0);
+    no_forces.torque.assign(n, 0.0);
+    const dem::KickFactors kicks = dem::kickFactors(p, dt);
+    dem::NeighborList list(kMaxRange, kSkin, false);
+    list.build(p, box);
+    const double interaction = list.listRange() - kSkin;
+    int builds = 1, y_wraps = 0, checked_pairs = 0;
+    const int steps = 3000;
+    for (int step = 1; step <= steps; ++step) {
+        box.setStep(step);
+        const dem::DriftOutcome drift =
+            dem::driftRange(rec.data(), no_forces, kicks, box, list.references(), false, 0, n);
+        ASSERT_TRUE(drift.finite);
+        for (std::size_t i = 0; i < n; ++i) {
+            if (std::abs(rec[i].y - p.y[i]) > 0.5 * b.ly) ++y_wraps;
+            p.x[i] = rec[i].x;
+            p.y[i] = rec[i].y;
+        }
+        if (list.advance(drift.spread, box)) {
+            list.build(p, box);
+            ++builds;
+        }
+        for (const auto& [i, j] : pairsWithin(box, p, interaction)) {
+            const dem::NeighborList::Row row = list.interactingRow(i);
+            bool found = false;
+            for (std::uint32_t s = 0; s < row.count && !found; ++s)
+                found = list.neighbor(row.entry(s)) == j;
+            ASSERT_TRUE(found) << "step " << step << ": pair (" << i << ", " << j
+                               << ") interacts but is not where the kernel reads";
+            ++checked_pairs;
+        }
+    }
+    EXPECT_GT(y_wraps, 40);
+    EXPECT_GT(checked_pairs, 100 * steps);
+    // The non-affine spread (vx noise 0.02 wide, vy 0.16) and the strain term allow about 120
+    // steps per list; raw displacements about 16.
+    EXPECT_LT(builds, steps / 60) << "builds";
+    EXPECT_GT(builds, steps / 300) << "builds";
+}
+
+// Guards the references' shift at a wrap (dx - e dy in the sheared frame): disks carried by the
+// shear and drifting upwards together cross the top and the x boundaries, and their sheared-frame
+// displacements stay together to round-off at every step (a raw shift would move a wrapped one
+// by e Ly). Only the strain term |e| l_list then ends a list.
+TEST(UnitNeighborList, AFlowThatFollowsTheShearKeepsTheShearedFrameDisplacementsTogether) {
+    const BoxSpec b{23.7, 19.3, -1.3, 2.1};
+    const double rate = 0.05, dt = 0.01, rise = 0.05;
+    dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
+    box.setOrigin(b.xlo, b.ylo);
+    dem::Particles p = randomParticles(300, b, 23);
+    const std::size_t n = p.size();
+    const double y_mid = b.ylo + 0.5 * b.ly;
+    std::vector<dem::simd::ParticleRecord> rec(n);
+    for (std::size_t i = 0; i < n; ++i)
+        rec[i] = {p.x[i], p.y[i], 0.0, rise, rate * (p.y[i] - y_mid), p.radius[i], p.mass[i], 0.0};
+    dem::Particles no_forces = p;
+    no_forces.fx.assign(n, 0.0);
+    no_forces.fy.assign(n, 0.0);
+    no_forces.torque.assign(n, 0.0);
+    const dem::KickFactors kicks = dem::kickFactors(p, dt);
+    dem::NeighborList list(kMaxRange, kSkin, false);
+    list.build(p, box);
+    int builds = 1, y_wraps = 0;
+    const int steps = 3000;
+    for (int step = 1; step <= steps; ++step) {
+        box.setStep(step);
+        const dem::DriftOutcome drift =
+            dem::driftRange(rec.data(), no_forces, kicks, box, list.references(), false, 0, n);
+        ASSERT_LT(drift.spread.diameter(), 1e-9) << "step " << step;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (rec[i].y < p.y[i]) ++y_wraps;
+            p.x[i] = rec[i].x;
+            p.y[i] = rec[i].y;
+        }
+        if (list.advance(drift.spread, box)) {
+            list.build(p, box);
+            ++builds;
+        }
+    }
+    EXPECT_GT(y_wraps, 20);
+    const double steps_per_list = kSkin / (rate * dt * list.listRange());
+    EXPECT_NEAR(builds, 1.0 + steps / std::ceil(steps_per_list), 1.0);
 }
 
 // Guards the history merge: springs of pairs present before and after a rebuild are carried over
