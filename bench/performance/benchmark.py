@@ -55,6 +55,11 @@ def lammps(data, rate, steps, ranks):
 
 
 def demsim(sim, data, rate, steps, threads, attraction, work, extra=()):
+    return demsim_output(sim, data, rate, steps, threads, attraction, work, extra)[:2]
+
+
+def demsim_output(sim, data, rate, steps, threads, attraction, work, extra=()):
+    """demsim, and its output."""
     out_file = os.path.join(work, "bench-run.h5")
     if os.path.exists(out_file):
         os.remove(out_file)
@@ -66,7 +71,11 @@ def demsim(sim, data, rate, steps, threads, attraction, work, extra=()):
            "--attraction", str(attraction), "--out", out_file] + [x for kv in options.items() for x in kv]
     out, wall = run(cmd)
     loop = float(re.search(r"shear: .*?, ([0-9.]+) s \(", out).group(1))
-    return loop, wall
+    return loop, wall, out
+
+
+def list_builds(demsim_out):
+    return int(re.search(r"shear: [0-9]+ steps, .*?, ([0-9]+) list builds", demsim_out).group(1))
 
 
 def machine_probe(build):
@@ -75,27 +84,36 @@ def machine_probe(build):
     return {key: float(value) for key, value in (line.split() for line in out.split("\n") if line.strip())}
 
 
-def tile(src, dst, k):
-    """A k x k tiling of a relaxed periodic configuration (zero tilt) as a new data file."""
+def tile(src, dst, k, rate=0.0):
+    """A k x k tiling of a periodic configuration as a new data file. A sheared one (tilt xy, shear
+    rate `rate`) is tiled as its Lees-Edwards images lie: the copy in row ty shifted by ty xy and
+    moving faster by ty rate Ly, the big box's tilt k xy (its mean flow kept centred)."""
     with open(src) as f:
         lines = f.read().splitlines()
     a, v = lines.index("Atoms # sphere"), lines.index("Velocities")
     atoms = [l.split() for l in lines[a + 1:v] if l.strip()]
-    vels = [l.split() for l in lines[v + 1:] if l.strip()]
+    vels = {l.split()[0]: l.split() for l in lines[v + 1:] if l.strip()}
     bound = lambda key: [float(x) for x in next(l for l in lines if l.endswith(key)).split()[:2]]
     (x0, x1), (y0, y1) = bound("xlo xhi"), bound("ylo yhi")
+    tilt = next((float(l.split()[0]) for l in lines if l.endswith("xy xz yz")), 0.0)
     lx, ly, n = x1 - x0, y1 - y0, len(atoms)
+    big_lx, big_tilt = k * lx, k * tilt
+    big_tilt -= big_lx * round(big_tilt / big_lx)  # into [-Lx/2, Lx/2], as LAMMPS wants it
     out = [f"tiled {k}x{k} from {os.path.basename(src)}", "", f"{n * k * k} atoms", "2 atom types", "",
-           f"{x0!r} {x0 + k * lx!r} xlo xhi", f"{y0!r} {y0 + k * ly!r} ylo yhi", "-0.5 0.5 zlo zhi",
-           "0 0 0 xy xz yz", "", "Atoms # sphere", ""]
+           f"{x0!r} {x0 + big_lx!r} xlo xhi", f"{y0!r} {y0 + k * ly!r} ylo yhi", "-0.5 0.5 zlo zhi",
+           f"{big_tilt!r} 0 0 xy xz yz", "", "Atoms # sphere", ""]
     vel_out = []
     for ty in range(k):
         for tx in range(k):
             base = (ty * k + tx) * n
             for r in atoms:
-                out.append(f"{int(r[0]) + base} {r[1]} {r[2]} {r[3]} {float(r[4]) + tx * lx!r} {float(r[5]) + ty * ly!r} 0 0 0 0")
-            for r in vels:
-                vel_out.append(f"{int(r[0]) + base} " + " ".join(r[1:]))
+                x = float(r[4]) + tx * lx + ty * tilt
+                if not x0 <= x < x0 + big_lx:
+                    x = x0 + (x - x0) % big_lx
+                out.append(f"{int(r[0]) + base} {r[1]} {r[2]} {r[3]} {x!r} {float(r[5]) + ty * ly!r} 0 0 0 0")
+                w = vels[r[0]]
+                vx = w[1] if rate == 0.0 else repr(float(w[1]) + rate * ly * (ty - (k - 1) / 2))
+                vel_out.append(f"{int(r[0]) + base} {vx} " + " ".join(w[2:]))
     with open(dst, "w") as f:
         f.write("\n".join(out + ["", "Velocities", ""] + vel_out) + "\n")
 
@@ -168,7 +186,8 @@ def targets_section(rows, scaling, effect_rows):
         lines.append(line)
     if len(scaling) > 1:
         lines.append(f"- cost per particle-step from N = {scaling[0]['N']} to {scaling[-1]['N']}: "
-                     f"{scaling[0]['ns']:.0f} to {scaling[-1]['ns']:.0f} ns (target: flat)")
+                     f"{scaling[0]['ns']:.0f} to {scaling[-1]['ns']:.0f} ns relaxed, {scaling[0]['sheared_ns']:.0f} to "
+                     f"{scaling[-1]['sheared_ns']:.0f} ns sheared with list builds (target: flat)")
     return "\n".join(lines) + "\n"
 
 
@@ -378,6 +397,20 @@ def main():
             os.remove(h5)
         run([sim, "--N", "1024", "--phi", "0.8", "--relax-ke", "1e-6", "--steps", "0", "--out", h5, "-q"])
         run([export, h5, "--format", "lammps-data", "--out", base_small])
+    # Sheared steady states, as the paper's runs spend their time: each base configuration sheared to
+    # strain 0.3 at rate 1e-3 (the flow profile developed), then tiled as its Lees-Edwards images.
+    sheared_rate = 1e-3
+    sheared_base = {}
+    for base in (base_small, data[0.80]):
+        sheared_base[base] = base.replace(".data", "-sheared.data")
+        if not os.path.exists(sheared_base[base]):
+            h5 = os.path.join(work, "shearing.h5")
+            if os.path.exists(h5):
+                os.remove(h5)
+            shear_steps = 600 if args.quick else int(0.3 / (sheared_rate * 2.5e-3))
+            run([sim, "--from-lammps", base, "--shear-rate", str(sheared_rate), "--steps", str(shear_steps),
+                 "--checkpoint-wall", "0", "--sample-interval", str(shear_steps), "--out", h5, "-q"])
+            run([export, h5, "--format", "lammps-data", "--out", sheared_base[base]])
     sizes = [(1024, base_small, 1), (8192, data[0.80], 1), (65536, base_small, 8), (524288, data[0.80], 8)]
     if args.quick:
         sizes = sizes[:2]
@@ -395,8 +428,24 @@ def main():
         os.remove(out_file)
         rss = peak_rss_kib([sim, "--from-lammps", path, "--shear-rate", "1e-4", "--steps", "20", "--checkpoint-wall", "0",
                             "--out", out_file, "-q"])
-        scaling.append(dict(N=size, steps=s, ns=1e9 * loop / (size * s), bytes=1024 * rss / size))
-        print(f"N {size}: {scaling[-1]['ns']:.1f} ns per particle-step, {scaling[-1]['bytes']:.0f} bytes per particle", flush=True)
+        # The sheared state, long enough for list builds: the cost a long run pays per step.
+        sheared = sheared_base[src] if k == 1 else os.path.join(work, f"tiled-{size}-sheared.data")
+        if k > 1 and not os.path.exists(sheared):
+            tile(sheared_base[src], sheared, k, sheared_rate)
+        s_sheared = 100 if args.quick else max(1000, int(2e8 / size / 10))
+        times, builds = {1: [], 2: []}, {}
+        for _ in range(reps):
+            for f in (1, 2):
+                t, _, text = demsim_output(sim, sheared, sheared_rate, f * s_sheared, 1, 0.0, work)
+                times[f].append(t)
+                builds[f] = list_builds(text)
+        sheared_loop = max(min(times[2]) - min(times[1]), 1e-9)
+        scaling.append(dict(N=size, steps=s, ns=1e9 * loop / (size * s), bytes=1024 * rss / size,
+                            sheared_steps=s_sheared, sheared_ns=1e9 * sheared_loop / (size * s_sheared),
+                            builds_per_1000=1000.0 * builds[2] / (2 * s_sheared)))
+        r = scaling[-1]
+        print(f"N {size}: {r['ns']:.1f} ns per particle-step, sheared {r['sheared_ns']:.1f} ns "
+              f"({r['builds_per_1000']:.2f} list builds per 1000 steps), {r['bytes']:.0f} bytes per particle", flush=True)
 
     machine = f"{os.cpu_count()} cores, " + next(
         (l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
@@ -441,13 +490,18 @@ is the whole command. These machines are noisy: compare within a row.
         if len(lammps_rows) == 2:
             f.write(f"\nTwo threads over one on this file: {lammps_rows[1]['ours_loop'] / lammps_rows[0]['ours_loop']:.2f} "
                     f"(LAMMPS's two ranks: {lammps_rows[1]['lmp_loop'] / lammps_rows[0]['lmp_loop']:.2f}).\n\n")
-        f.write("## Scaling (dem-sim alone, one thread, dry, phi = 0.80, rate 1e-4)\n\n"
+        f.write("## Scaling (dem-sim alone, one thread, dry, phi = 0.80)\n\n"
                 "Marginal cost per particle-step: runs of s and 2s steps, (t(2s) - t(s)) / (N s), so that what a run\n"
-                "pays once (its last frame and checkpoint, first touch of memory) is left out. Systems above 8192\n"
-                "tile relaxed configurations.\n\n"
-                "| N | steps s | ns per particle-step | peak memory per particle [bytes] |\n|---|---|---|---|\n")
+                "pays once (its last frame and checkpoint, first touch of memory) is left out. *Relaxed*: the\n"
+                "relaxed configurations at rate 1e-4 (too few steps for a list build); systems above 8192 tile\n"
+                "them. *Sheared*: the same configurations sheared to strain 0.3 at rate 1e-3 (N = 1024 and 8192),\n"
+                "tiled as their Lees-Edwards images for the larger systems, run on at rate 1e-3 for long enough\n"
+                "that list builds (counted over the 2s-step run) are part of the cost, as in a production run.\n\n"
+                "| N | relaxed: steps s | ns per particle-step | sheared: steps s | ns per particle-step | "
+                "list builds per 1000 steps | peak memory per particle [bytes] |\n|---|---|---|---|---|---|---|\n")
         for s in scaling:
-            f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['bytes']:.0f} |\n")
+            f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['sheared_steps']} | {s['sheared_ns']:.1f} | "
+                    f"{s['builds_per_1000']:.2f} | {s['bytes']:.0f} |\n")
         f.write("\n## Only the effects a scene calls for (one thread, phi = 0.80, rate 1e-4, dem-sim alone)\n\n"
                 "Each combination of effects (attraction, damping, friction, Lees-Edwards image terms, stress\n"
                 "sampling) is its own compiled kernel, chosen once at set-up. The dry scene runs the kernel without\n"
