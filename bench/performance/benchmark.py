@@ -141,7 +141,10 @@ read cross through a halo (packed by their owner after its drift, copied by the 
 kernel positions), and the split follows the threads' measured speeds. In systems beyond the
 caches (from 98304 particles) each block asks the memory for the list entries and springs of the
 block 4 ahead and for the neighbours' records of the block 2 ahead; what remains at large N is the
-step's traffic, about 400 bytes per particle-step (docs/architecture.md).
+step's memory traffic, about 600 bytes per particle-step, and more in a sheared steady state, whose
+list reads more slots as a list ages (docs/architecture.md). The list lives as long as the
+non-affine motion allows (its skin criterion works in the frame that shears with the box), so a
+tall box rebuilds no more often than a small one.
 
 Two threads: the kernel needs whole cores. When the VM's two vCPUs are not two whole cores (the
 "machine" column falls towards 1, or the cores are loaded by a neighbour), dem-sim's second
@@ -454,7 +457,7 @@ def main():
     with open(out, "w") as f:
         f.write(f"""# Performance
 
-Regenerate this page with `bench/performance/run.sh build` (about 5 minutes; `--quick` for a smoke
+Regenerate this page with `bench/performance/run.sh build` (about 15 minutes; `--quick` for a smoke
 run). Machine: {machine}; LAMMPS: {lmp_version}, Debian package, MPI ranks for LAMMPS threads;
 dem-sim: OpenMP threads, Release build, `-march=native`. N = {n}, {steps} steps per run, the best of
 {reps} interleaved repetitions (on a shared machine noise only ever adds time; both codes alike), from one relaxed configuration per packing fraction (KE/N < 1e-6)
