@@ -306,6 +306,40 @@ pairsWithin(const dem::LeesEdwardsBox& box, const dem::Particles& p, double rang
     return out;
 }
 
+/// Disks that move on at constant velocities (no forces), for driving the drift pass alone: the
+/// kernel's records of `p` (by storage index) with the velocities `velocity(i)` gives.
+struct FreeFlight {
+    std::vector<dem::simd::ParticleRecord> records;
+    dem::Particles no_forces;
+    dem::KickFactors kicks;
+
+    template <class Velocity>
+    FreeFlight(const dem::Particles& p, double dt, Velocity velocity)
+        : records(p.size()), no_forces(p), kicks(dem::kickFactors(p, dt)) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const auto [vx, vy] = velocity(i);
+            records[i] = {p.x[i], p.y[i], 0.0, vy, vx, p.radius[i], p.mass[i], 0.0};
+        }
+        no_forces.fx.assign(p.size(), 0.0);
+        no_forces.fy.assign(p.size(), 0.0);
+        no_forces.torque.assign(p.size(), 0.0);
+    }
+    /// One drift pass (step `step` of `box`) from the references of `list`; copies the positions
+    /// into `p` and counts the particles that wrapped across y.
+    dem::DriftOutcome step(dem::LeesEdwardsBox& box, int step, dem::NeighborList& list,
+                           dem::Particles& p, int& y_wraps) {
+        box.setStep(step);
+        const dem::DriftOutcome drift = dem::driftRange(records.data(), no_forces, kicks, box,
+                                                        list.references(), false, 0, p.size());
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (std::abs(records[i].y - p.y[i]) > 0.5 * box.ly()) ++y_wraps;
+            p.x[i] = records[i].x;
+            p.y[i] = records[i].y;
+        }
+        return drift;
+    }
+};
+
 // Guards the skin criterion in motion: the drift pass moves disks with a shear flow plus
 // non-affine motion through many wraps across every boundary, the list is rebuilt only when
 // advance() asks, and at every step every pair within its interaction range is in the list, in a
@@ -318,40 +352,21 @@ TEST(UnitNeighborList, NoInteractingPairIsMissedWhileAShearFlowCarriesDisksThrou
     dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
     box.setOrigin(b.xlo, b.ylo);
     dem::Particles p = randomParticles(300, b, 17);
-    const std::size_t n = p.size();
     std::mt19937_64 rng(4);
     std::uniform_real_distribution<double> noise(-1.0, 1.0);
     const double y_mid = b.ylo + 0.5 * b.ly;
-    std::vector<dem::simd::ParticleRecord> rec(n);
-    for (std::size_t i = 0; i < n; ++i)
-        rec[i] = {p.x[i],
-                  p.y[i],
-                  0.0,
-                  0.08 * noise(rng),
-                  rate * (p.y[i] - y_mid) + 0.01 * noise(rng),
-                  p.radius[i],
-                  p.mass[i],
-                  0.0};
-    dem::Particles no_forces = p; // zero forces: the flow goes on as set
-    no_forces.fx.assign(n, 0.0);
-    no_forces.fy.assign(n, 0.0);
-    no_forces.torque.assign(n, 0.0);
-    const dem::KickFactors kicks = dem::kickFactors(p, dt);
+    FreeFlight flight(p, dt, [&](std::size_t i) {
+        const double vy = 0.08 * noise(rng);
+        return std::pair{rate * (p.y[i] - y_mid) + 0.01 * noise(rng), vy};
+    });
     dem::NeighborList list(kMaxRange, kSkin, false);
     list.build(p, box);
     const double interaction = list.listRange() - kSkin;
     int builds = 1, y_wraps = 0, checked_pairs = 0;
     const int steps = 3000;
     for (int step = 1; step <= steps; ++step) {
-        box.setStep(step);
-        const dem::DriftOutcome drift =
-            dem::driftRange(rec.data(), no_forces, kicks, box, list.references(), false, 0, n);
+        const dem::DriftOutcome drift = flight.step(box, step, list, p, y_wraps);
         ASSERT_TRUE(drift.finite);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (std::abs(rec[i].y - p.y[i]) > 0.5 * b.ly) ++y_wraps;
-            p.x[i] = rec[i].x;
-            p.y[i] = rec[i].y;
-        }
         if (list.advance(drift.spread, box)) {
             list.build(p, box);
             ++builds;
@@ -384,30 +399,17 @@ TEST(UnitNeighborList, AFlowThatFollowsTheShearKeepsTheShearedFrameDisplacements
     dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
     box.setOrigin(b.xlo, b.ylo);
     dem::Particles p = randomParticles(300, b, 23);
-    const std::size_t n = p.size();
     const double y_mid = b.ylo + 0.5 * b.ly;
-    std::vector<dem::simd::ParticleRecord> rec(n);
-    for (std::size_t i = 0; i < n; ++i)
-        rec[i] = {p.x[i], p.y[i], 0.0, rise, rate * (p.y[i] - y_mid), p.radius[i], p.mass[i], 0.0};
-    dem::Particles no_forces = p;
-    no_forces.fx.assign(n, 0.0);
-    no_forces.fy.assign(n, 0.0);
-    no_forces.torque.assign(n, 0.0);
-    const dem::KickFactors kicks = dem::kickFactors(p, dt);
+    FreeFlight flight(p, dt, [&](std::size_t i) {
+        return std::pair{rate * (p.y[i] - y_mid), rise};
+    });
     dem::NeighborList list(kMaxRange, kSkin, false);
     list.build(p, box);
     int builds = 1, y_wraps = 0;
     const int steps = 3000;
     for (int step = 1; step <= steps; ++step) {
-        box.setStep(step);
-        const dem::DriftOutcome drift =
-            dem::driftRange(rec.data(), no_forces, kicks, box, list.references(), false, 0, n);
+        const dem::DriftOutcome drift = flight.step(box, step, list, p, y_wraps);
         ASSERT_LT(drift.spread.diameter(), 1e-9) << "step " << step;
-        for (std::size_t i = 0; i < n; ++i) {
-            if (rec[i].y < p.y[i]) ++y_wraps;
-            p.x[i] = rec[i].x;
-            p.y[i] = rec[i].y;
-        }
         if (list.advance(drift.spread, box)) {
             list.build(p, box);
             ++builds;
