@@ -81,17 +81,18 @@ void collision() {
         e, tc);
 }
 
+/// Elastic energy kn delta^2 / 2 of every overlapping pair, over all pairs: independent of the
+/// neighbour list, whose rows are indexed by the simulation's internal storage order, not by the
+/// id order of sim.particles().
 double potentialEnergy(const dem::Simulation& sim) {
     const dem::Particles& p = sim.particles();
-    const dem::NeighborList& list = sim.neighborList();
+    const double kn = sim.forceField().parameters().kn;
     double u = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::uint32_t s = 0; s < list.row(i).count; ++s) {
-            const std::uint32_t j = list.neighbor(list.row(i).entry(s));
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
             const dem::Separation d = sim.box().separation(p.x[i], p.y[i], p.x[j], p.y[j]);
             const double r = std::hypot(d.dx, d.dy), overlap = p.radius[i] + p.radius[j] - r;
-            if (overlap > 0)
-                u += 0.25 * sim.forceField().parameters().kn * overlap * overlap; // half per side
+            if (overlap > 0) u += 0.5 * kn * overlap * overlap;
         }
     return u;
 }
