@@ -157,11 +157,15 @@ as the force is smooth (no damping switching on and off).
 
 ## Neighbour-list skin
 
-Rebuild frequency and cost per particle-step, dry, phi = 0.80, at a low and a high shear rate.
+Rebuild frequency and cost per particle-step, dry, phi = 0.80, at a low and a high shear rate, from
+rest (N = 2048, 2000 steps). The list is rebuilt when pairs may have closed in by the skin in the
+frame that shears with the box (docs/architecture.md), so at rate 0.01 the flow that develops from
+the moving images costs fewer builds than raw displacements would (the default skin: 5.5 per 1000
+steps here, 9.5 with a criterion on raw displacements).
 
 {md_table(s, [('shear rate', 'shear_rate'), ('skin [d0]', 'skin'), ('rebuilds per 1000 steps', 'builds_per_1000_steps'), ('ns per particle-step', 'ns_per_particle_step')], {'shear_rate': '{:g}', 'skin': '{:g}'})}
-The skin changes no result (the force sums do not depend on which extra pairs the list holds), only
-the cost. Cheapest here: skin {best_skin[min(best_skin)]['skin']:g} at rate {min(best_skin):g} ({best_skin[min(best_skin)]['ns_per_particle_step']:.0f} ns) and {best_skin[max(best_skin)]['skin']:g} at rate {max(best_skin):g} ({best_skin[max(best_skin)]['ns_per_particle_step']:.0f} ns); the default 0.3 costs {skin_default[min(best_skin)]:.0f} and {skin_default[max(best_skin)]:.0f} ns.
+The skin changes no result beyond round-off (the force sums do not depend on which extra pairs the
+list holds; their order follows the positions at the last build), only the cost. Cheapest here: skin {best_skin[min(best_skin)]['skin']:g} at rate {min(best_skin):g} ({best_skin[min(best_skin)]['ns_per_particle_step']:.0f} ns) and {best_skin[max(best_skin)]['skin']:g} at rate {max(best_skin):g} ({best_skin[max(best_skin)]['ns_per_particle_step']:.0f} ns); the default 0.3 costs {skin_default[min(best_skin)]:.0f} and {skin_default[max(best_skin)]:.0f} ns.
 A thin skin rebuilds often (the rebuild count grows as 1/skin at the high rate), a thick one
 carries more pairs per particle; single runs on a shared machine scatter by about 10 %.
 
