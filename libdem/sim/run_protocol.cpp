@@ -549,6 +549,11 @@ std::vector<VerifiedSegment> verifyRun(const std::string& path) {
             }
         }
         seg.identical = seg.difference.empty();
+        if (!seg.identical && !(from.neighbor_list && !from.neighbor_list->sheared_ref_x.empty()))
+            seg.difference += " (checkpoint " + std::to_string(k) +
+                              " holds no complete neighbour-list record, as in files of schema "
+                              "1.0 and 1.1: the replay built a fresh list, which agrees to "
+                              "round-off only)";
         out.push_back(seg);
         from = std::move(to);
     }

@@ -194,6 +194,20 @@ def main():
     check(r.returncode != 0 and "notes.txt" in r.stderr and digest("notes.txt") == before,
           "benchmark --data never overwrites its --out=PAGE either")
 
+    # A schema-1.1 file continued by this version keeps its version and layout; --verify then says
+    # why its segments agree to round-off only (their checkpoints lack the 1.2 list record).
+    sample = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "run-schema-1.1.h5")
+    shutil.copy(sample, "schema-1.1.h5")
+    r = run([sim, "--restart", "schema-1.1.h5", "--steps", "250", "--checkpoint-interval", "50", "-q"])
+    with h5py.File("schema-1.1.h5", "r") as f:
+        layout_kept = (list(f["h5md/modules/dem2d"].attrs["version"]) == [1, 1]
+                       and "list_sheared_reference_x" not in f["checkpoints"] and len(f["checkpoints/step"]) == 6)
+    check(r.returncode == 0 and layout_kept, "a continued schema-1.1 file keeps its version and layout")
+    v = run([sim, "--verify", "schema-1.1.h5"])
+    differing = [l for l in v.stdout.splitlines() if "DIFFERS" in l]
+    check(v.returncode == 4 and differing and all("no complete neighbour-list record" in l for l in differing),
+          "--verify of a schema-1.1 file names the missing list record where a segment differs")
+
     if failures:
         print(f"{len(failures)} failed")
         return 1
