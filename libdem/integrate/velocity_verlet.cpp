@@ -83,7 +83,7 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
         const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
         non_finite |= ~(simd::abs(sum) <= kLargest);
         outside |= (f[X] < xlo) | (f[X] >= xhi) | (f[Y] < ylo) | (f[Y] >= yhi);
-        const Reg dux = (f[X] - e * f[Y]) - simd::loadReg(ref_x + i);
+        const Reg dux = shearedDisplacementX(f[X], f[Y], simd::loadReg(ref_x + i), e);
         const Reg duy = f[Y] - simd::loadReg(ref_y + i);
         lo_x = dux < lo_x ? dux : lo_x;
         hi_x = dux > hi_x ? dux : hi_x;
@@ -114,7 +114,7 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
         any_non_finite =
             any_non_finite || !(std::fabs(r.x + r.y + r.vx + r.vy + r.omega) <= kLargest);
         any_outside = any_outside || r.x < xlo || r.x >= xhi || r.y < ylo || r.y >= yhi;
-        spread.include((r.x - e * r.y) - ref_x[i], r.y - ref_y[i]);
+        spread.include(shearedDisplacementX(r.x, r.y, ref_x[i], e), r.y - ref_y[i]);
     }
     if (any_outside && !any_non_finite) {
         for (std::size_t i = begin; i < end; ++i) {

@@ -23,7 +23,8 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
     const double e = box.strain() - build_strain_;
     DisplacementSpread spread;
     for (std::size_t i = 0; i < p.size(); ++i)
-        spread.include((p.x[i] - e * p.y[i]) - sheared_ref_x_[i], p.y[i] - ref_y_[i]);
+        spread.include(shearedDisplacementX(p.x[i], p.y[i], sheared_ref_x_[i], e),
+                       p.y[i] - ref_y_[i]);
     return needsRebuildAfter(spread, box);
 }
 

@@ -19,6 +19,13 @@
 
 namespace dem {
 
+/// The x component of dU at position (x, y) from the sheared-frame reference `ref_x`, e the strain
+/// since the build (doubles or registers of them: every user computes the same bits).
+template <class T>
+[[gnu::always_inline]] inline T shearedDisplacementX(T x, T y, T ref_x, double e) {
+    return (x - e * y) - ref_x;
+}
+
 /// Where the skin criterion measures each particle's displacement from (by storage index).
 struct DisplacementReferences {
     double* sheared_x = nullptr; ///< U_x at the build plus A(-e) of every wrap shift since (d0)

@@ -140,7 +140,8 @@ TEST(UnitFrozenSample, ReadsSchema12ShearedFrameReferencesAndContinues) {
         const double e = c.box.strain() - r.strain;
         dem::DisplacementSpread spread;
         for (std::size_t i = 0; i < r.x.size(); ++i)
-            spread.include((c.particles.x[i] - e * c.particles.y[i]) - r.sheared_ref_x[i],
+            spread.include(dem::shearedDisplacementX(c.particles.x[i], c.particles.y[i],
+                                                     r.sheared_ref_x[i], e),
                            c.particles.y[i] - r.ref_y[i]);
         EXPECT_LT(spread.diameter(), c.parameters.skin) << "checkpoint " << k;
         if (k == 0) {
