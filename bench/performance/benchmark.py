@@ -78,6 +78,20 @@ def list_builds(demsim_out):
     return int(re.search(r"shear: [0-9]+ steps, .*?, ([0-9]+) list builds", demsim_out).group(1))
 
 
+def marginal_cost(sim, data, rate, steps, reps, work):
+    """Marginal seconds of `steps` steps, one thread, dry: (t(2 steps) - t(steps)), the best of `reps`
+    interleaved repetitions of each, which leaves out what a run pays once whatever its length (the
+    last frame and checkpoint, first touch of memory); and the list builds of the longer run."""
+    times, builds = {1: [], 2: []}, 0
+    for _ in range(reps):
+        for f in (1, 2):
+            t, _, text = demsim_output(sim, data, rate, f * steps, 1, 0.0, work)
+            times[f].append(t)
+            if f == 2:
+                builds = list_builds(text)
+    return max(min(times[2]) - min(times[1]), 1e-9), builds
+
+
 def machine_probe(build):
     """What the machine gives two threads now (bench/machine): vector and scalar speed-ups, line round trip."""
     out, _ = run([os.path.join(build, "bench", "dem-bench-machine")])
@@ -422,11 +436,7 @@ def main():
         if k > 1 and not os.path.exists(path):
             tile(src, path, k)
         s = max(50, int(2e8 / size / 10)) if not args.quick else 100
-        # Marginal cost: (time of 2s steps - time of s steps) / s, which leaves out what a run pays
-        # once whatever its length (the last frame and checkpoint, first-touch of memory).
-        loop_s = min(demsim(sim, path, 1e-4, s, 1, 0.0, work)[0] for _ in range(reps))
-        loop_2s = min(demsim(sim, path, 1e-4, 2 * s, 1, 0.0, work)[0] for _ in range(reps))
-        loop = max(loop_2s - loop_s, 1e-9)
+        loop = marginal_cost(sim, path, 1e-4, s, reps, work)[0]
         out_file = os.path.join(work, "bench-run.h5")
         os.remove(out_file)
         rss = peak_rss_kib([sim, "--from-lammps", path, "--shear-rate", "1e-4", "--steps", "20", "--checkpoint-wall", "0",
@@ -436,16 +446,10 @@ def main():
         if k > 1 and not os.path.exists(sheared):
             tile(sheared_base[src], sheared, k, sheared_rate)
         s_sheared = 100 if args.quick else max(1000, int(2e8 / size / 10))
-        times, builds = {1: [], 2: []}, {}
-        for _ in range(reps):
-            for f in (1, 2):
-                t, _, text = demsim_output(sim, sheared, sheared_rate, f * s_sheared, 1, 0.0, work)
-                times[f].append(t)
-                builds[f] = list_builds(text)
-        sheared_loop = max(min(times[2]) - min(times[1]), 1e-9)
+        sheared_loop, sheared_builds = marginal_cost(sim, sheared, sheared_rate, s_sheared, reps, work)
         scaling.append(dict(N=size, steps=s, ns=1e9 * loop / (size * s), bytes=1024 * rss / size,
                             sheared_steps=s_sheared, sheared_ns=1e9 * sheared_loop / (size * s_sheared),
-                            builds_per_1000=1000.0 * builds[2] / (2 * s_sheared)))
+                            builds_per_1000=1000.0 * sheared_builds / (2 * s_sheared)))
         r = scaling[-1]
         print(f"N {size}: {r['ns']:.1f} ns per particle-step, sheared {r['sheared_ns']:.1f} ns "
               f"({r['builds_per_1000']:.2f} list builds per 1000 steps), {r['bytes']:.0f} bytes per particle", flush=True)

@@ -15,6 +15,7 @@
 // The bounding box (not the largest |dU|) makes the bound blind to a drift of the whole system.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace dem {
