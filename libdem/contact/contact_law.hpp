@@ -49,6 +49,7 @@ struct PiecewiseLinearCohesion {
 /// No normal dissipation.
 struct NoDamping {
     static constexpr bool enabled = false;
+    static constexpr bool etaFromMasses = false;
 };
 
 /// Eq. (fd): F_d = -eta_n v_n on contacts, eta_n = m_red gamma_n, v_n = (v_i - v_j) . n_ij.
@@ -56,11 +57,20 @@ struct NoDamping {
 /// computed once per list build (etaN), with LAMMPS's operations: (meff gamman) vnnr rsqinv.
 struct ViscousNormalDamping {
     static constexpr bool enabled = true;
+    /// eta_n read from the per-entry table ForceField::prepare fills at each build.
+    static constexpr bool etaFromMasses = false;
     double gamma_n;
-    static double etaN(double m_i, double m_j, double gamma_n) {
+    template <class T> static T etaN(T m_i, T m_j, double gamma_n) {
         return m_i * m_j / (m_i + m_j) * gamma_n;
     }
     VecD dampOverR(VecD eta_n, VecD vnnr, VecD rsqinv) const { return eta_n * vnnr * rsqinv; }
+};
+
+/// The same damping with eta_n computed per pair from the two masses (the same expression, so
+/// the same bits): one division more per pair, and 8 bytes less per list entry to stream, which
+/// pays where the list no longer fits in the caches (ForceField::kLargeSystemPositions).
+struct ViscousNormalDampingFromMasses : ViscousNormalDamping {
+    static constexpr bool etaFromMasses = true;
 };
 
 /// No tangential force.

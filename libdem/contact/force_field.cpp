@@ -65,12 +65,17 @@ void selectFriction(const ContactParameters& c, ForceField::Kernel (&k)[2][2][2]
         fill<Cohesion, Damping, NoFriction>(k);
 }
 
+/// `k` for systems in cache, `large` for those from ForceField::kLargeSystemPositions on.
 template <class Cohesion>
-void selectDamping(const ContactParameters& c, ForceField::Kernel (&k)[2][2][2]) {
-    if (c.hasDamping())
+void selectDamping(const ContactParameters& c, ForceField::Kernel (&k)[2][2][2],
+                   ForceField::Kernel (&large)[2][2][2]) {
+    if (c.hasDamping()) {
         selectFriction<Cohesion, ViscousNormalDamping>(c, k);
-    else
+        selectFriction<Cohesion, ViscousNormalDampingFromMasses>(c, large);
+    } else {
         selectFriction<Cohesion, NoDamping>(c, k);
+        selectFriction<Cohesion, NoDamping>(c, large);
+    }
 }
 
 void requireFinite(double v, const char* name) {
@@ -105,14 +110,14 @@ ForceField::ForceField(const ContactParameters& c, double dt) : params_(c), dt_(
 
     if (c.hasAttraction()) {
 #if DEM_ATTRACTION_KERNELS
-        selectDamping<PiecewiseLinearCohesion>(c, kernels_);
+        selectDamping<PiecewiseLinearCohesion>(c, kernels_, large_system_kernels_);
 #else
         throw std::invalid_argument(
             "attraction = " + std::to_string(c.attraction) +
             ": this dem2d was built without attraction kernels (DEM_ATTRACTION_KERNELS=OFF)");
 #endif
     } else
-        selectDamping<NoCohesion>(c, kernels_);
+        selectDamping<NoCohesion>(c, kernels_, large_system_kernels_);
 }
 
 void gatherRecords(const Particles& p, const NeighborList& list,
@@ -141,7 +146,7 @@ void ForceField::prepare(const std::vector<simd::ParticleRecord>& records,
         throw std::logic_error("ForceField: " + std::to_string(records.size()) +
                                " records for a list of " +
                                std::to_string(list.kernelOrder().size()) + " kernel positions");
-    if (!params_.hasDamping() || eta_n_build_ == list.buildCount()) return;
+    if (!params_.hasDamping() || largeSystem(list) || eta_n_build_ == list.buildCount()) return;
     // Per list entry, once per build: the kernel then divides only where it must.
     const simd::ParticleRecord* rec = records.data();
     eta_n_.assign(list.tableSize(), 0.0);
@@ -165,10 +170,11 @@ void ForceField::computeBlocks(const std::vector<simd::ParticleRecord>& records,
                                double approach) const {
     // A box that has never been sheared (offset and rate zero) needs no image terms.
     const bool sheared = box.offset() != 0.0 || box.shearRate() != 0.0;
-    const bool prefetch = records.size() >= kPrefetchFromPositions;
-    kernels_[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](
+    const bool large = largeSystem(list);
+    (large ? large_system_kernels_
+           : kernels_)[sheared ? 1 : 0][sample ? 1 : 0][update_history ? 1 : 0](
         *this, records.data(), eta_n_.data(), p, box, list, sample, block_begin, block_end,
-        approach, prefetch);
+        approach, large);
 }
 
 void ForceField::compute(const std::vector<simd::ParticleRecord>& records, Particles& p,

@@ -54,16 +54,29 @@ public:
     using Kernel = void (*)(const ForceField&, const simd::ParticleRecord*, const double*,
                             Particles&, const LeesEdwardsBox&, NeighborList&, ParticleVirials*,
                             std::size_t, std::size_t, double, bool);
-    /// From this many records (6 MiB of them) the kernel prefetches the data of the blocks
-    /// ahead. A tuning for this machine's caches (dem-sim, one thread, ns per particle-step,
-    /// interleaved): N = 524288 33 -> 24, 131072 30 -> 21, but 65536 18.7 -> 20.3 and 8192
-    /// 6 % slower, where the data are in cache already (see pair_kernel.hpp).
-    static constexpr std::size_t kPrefetchFromPositions = 98304;
+    /// From this many kernel positions (6 MiB of records) the system is large: its data no
+    /// longer fit in the caches, and the kernel
+    ///  - prefetches the data of the blocks ahead (dem-sim, one thread, ns per particle-step,
+    ///    interleaved: N = 524288 33 -> 24, 131072 30 -> 21, but 65536 18.7 -> 20.3 and 8192
+    ///    6 % slower, where the data are in cache already; see pair_kernel.hpp);
+    ///  - computes eta_n per pair from the masses instead of reading it from a per-entry table
+    ///    (ViscousNormalDampingFromMasses; the same bits). Measured with it at every size:
+    ///    N = 524288 28.3 -> 26.7, 65536 21.8 -> 21.4, but 8192 about 3 % slower in the force
+    ///    evaluation (one division more per pair).
+    /// A tuning for this machine's caches.
+    static constexpr std::size_t kLargeSystemPositions = 98304;
+    /// Moves that threshold (a check that both variants give the same bits, or a tuning).
+    void setLargeSystemFrom(std::size_t positions) { large_system_from_ = positions; }
+    bool largeSystem(const NeighborList& list) const {
+        return list.kernelOrder().size() >= large_system_from_;
+    }
 
 private:
     ContactParameters params_;
     double dt_;
-    Kernel kernels_[2][2][2]; ///< [sheared][sample][update_history]
+    Kernel kernels_[2][2][2];              ///< [sheared][sample][update_history]
+    Kernel large_system_kernels_[2][2][2]; ///< the same, for large systems
+    std::size_t large_system_from_ = kLargeSystemPositions;
     /// eta_n = m_red gamma_n of every list entry, for the list of build eta_n_build_.
     std::vector<double> eta_n_;
     std::int64_t eta_n_build_ = -1;

@@ -45,12 +45,13 @@ struct VirialLanes : VirialSums<VecD, VecD> {
 /// name (kRecordsAhead; its entries were asked for kTableAhead - kRecordsAhead blocks before).
 /// Measured with dem-bench-kernel, one thread, interleaved minima (force evaluation per
 /// particle): N = 524288 29.8 -> 19.4 ns. In cache it costs time, so ForceField asks for it only
-/// from kPrefetchFromPositions on.
+/// from ForceField::kLargeSystemPositions on.
 inline constexpr std::size_t kTableAhead = 4, kRecordsAhead = 2;
 
 /// Forces and torques on every particle from the list, written into p.fx, p.fy, p.torque (by
 /// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()),
-/// `eta_n` the damping coefficient m_red gamma_n of every list entry (read only with damping).
+/// `eta_n` the damping coefficient m_red gamma_n of every list entry (read only with damping
+/// whose policy does not compute it from the masses).
 /// Sheared: the box has a non-zero offset or shear rate (otherwise the image terms are skipped).
 /// The blocks [block_begin, block_end) only (a thread's share); `approach`: the list's approach
 /// bound, for the slots that may be skipped. `prefetch`: ask for the data of the blocks ahead (a
@@ -92,7 +93,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                 for (std::uint32_t s = 0; s < list.blockSlots(b + kTableAhead); ++s) {
                     const std::size_t e = ahead + std::size_t{s} * W;
                     __builtin_prefetch(nbr + e);
-                    if constexpr (Damping::enabled) {
+                    if constexpr (Damping::enabled && !Damping::etaFromMasses) {
                         __builtin_prefetch(eta_n + e);
                         __builtin_prefetch(eta_n + e + W / 2);
                     }
@@ -184,7 +185,12 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                 elastic = law.normal.forceOverR(radsum, r, rinv);
             [[maybe_unused]] VecD damp{};
             if constexpr (Damping::enabled) {
-                damp = law.damping.dampOverR(simd::load(eta_n + e), vnnr, rsqinv);
+                VecD eta;
+                if constexpr (Damping::etaFromMasses)
+                    eta = law.damping.etaN(I.mass, J.mass, law.damping.gamma_n);
+                else
+                    eta = simd::load(eta_n + e);
+                damp = law.damping.dampOverR(eta, vnnr, rsqinv);
             }
             VecD ccel = elastic;
             if constexpr (Damping::enabled && Cohesion::enabled)

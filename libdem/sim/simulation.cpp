@@ -100,6 +100,7 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
       list_(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
             force_field_.needsHistory(), force_field_.parameters().rangeFactor()) {
     list_.setSkipUnreachableSlots(settings.skip_unreachable_slots);
+    force_field_.setLargeSystemFrom(settings.large_system_from);
     profile_.bins =
         settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
     wrapIntoBox();

@@ -28,6 +28,9 @@ struct SimulationSettings {
     /// Skip neighbour slots that cannot have closed in since the list was built (no bit changes;
     /// false visits every slot, as a reference for that claim).
     bool skip_unreachable_slots = true;
+    /// Kernel positions from which the pair kernel runs its large-system variant (prefetches,
+    /// eta_n from the masses; no bit changes: ForceField::kLargeSystemPositions).
+    std::size_t large_system_from = ForceField::kLargeSystemPositions;
     /// Fixed shares of the particles, one per OpenMP thread (a check that the split changes no
     /// bit); empty, the shares follow the threads' measured speeds.
     std::vector<double> thread_shares;

@@ -149,16 +149,18 @@ struct VecD {
 /// What the pair kernel reads of a particle, in one 64-byte record: a block's particles and each
 /// neighbour slot are loaded as kLanes records and transposed in registers (no gathers).
 struct alignas(64) ParticleRecord {
-    // The order matters: the fields the kernel does not read (omega, mass) are the pair the
-    // transpose's last round takes together, so two of its shuffles are never needed.
+    // The order matters: the fields the kernel does not read (omega, and mass unless it computes
+    // eta_n per pair) are the pair the transpose's last round takes together, so two of its
+    // shuffles are never needed.
     double x, y, omega, vy, vx, radius, mass;
     double radius_omega; ///< radius * omega (LAMMPS's product), kept by whoever writes omega
 };
 static_assert(sizeof(ParticleRecord) == sizeof(Reg));
 
-/// Records of kLanes particles, transposed: one field per vector.
+/// Records of kLanes particles, transposed: one field per vector (a kernel that reads no mass
+/// leaves its shuffles unused, and the compiler drops them).
 struct RecordLanes {
-    VecD x, y, vx, vy, radius, radius_omega;
+    VecD x, y, vx, vy, radius, radius_omega, mass;
 };
 
 /// An 8 x 8 transpose in registers: out[c][r] = in[r][c] (three rounds of two-source shuffles,
@@ -193,7 +195,7 @@ struct RecordLanes {
 
 /// Records rec[idx[0]], ..., rec[idx[7]], one field per register.
 struct RecordRegs {
-    Reg x, y, vx, vy, radius, radius_omega;
+    Reg x, y, vx, vy, radius, radius_omega, mass;
 };
 [[gnu::always_inline]] inline RecordRegs loadTransposedHalf(const ParticleRecord* rec,
                                                             const std::uint32_t* idx) {
@@ -202,7 +204,7 @@ struct RecordRegs {
         __builtin_memcpy(&rows[k], &rec[idx[k]].x, sizeof(Reg));
     Reg f[8];
     transpose8(rows, f);
-    return {f[0], f[1], f[4], f[3], f[5], f[7]}; // x, y, vx, vy, radius, radius_omega
+    return {f[0], f[1], f[4], f[3], f[5], f[7], f[6]}; // x, y, vx, vy, radius, radius_omega, mass
 }
 
 /// The 8 fields of 8 consecutive records, one field per register (in ParticleRecord's order:
@@ -225,8 +227,9 @@ struct RecordRegs {
                                                          const std::uint32_t* idx) {
     static_assert(kLanes == 16, "two halves of 8 records");
     const RecordRegs a = loadTransposedHalf(rec, idx), b = loadTransposedHalf(rec, idx + 8);
-    return {{a.x, b.x},   {a.y, b.y},           {a.vx, b.vx},
-            {a.vy, b.vy}, {a.radius, b.radius}, {a.radius_omega, b.radius_omega}};
+    return {{a.x, b.x},      {a.y, b.y},           {a.vx, b.vx},
+            {a.vy, b.vy},    {a.radius, b.radius}, {a.radius_omega, b.radius_omega},
+            {a.mass, b.mass}};
 }
 
 } // namespace dem::simd

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace {
 
@@ -110,6 +111,40 @@ TEST(UnitPairKernel, PairPartingOnARebuildStepForgetsItsSpring) {
     EXPECT_TRUE(touched && parted) << "the collision did not happen";
     EXPECT_GT(plain.neighborList().buildCount(), 250) << "the list was not rebuilt every step";
     EXPECT_TRUE(plain.exportHistory().empty()) << "a parted pair kept its spring";
+}
+
+// Guards the large-system variant of the kernel (ForceField::kLargeSystemPositions: prefetches,
+// and eta_n = m_red gamma_n computed per pair from the masses instead of read from the table the
+// list build fills): the same bits as the in-cache variant, on a damped system whose masses all
+// differ (so that another way of computing m_red would round differently), with and without
+// attraction.
+TEST(UnitPairKernel, LargeSystemVariantChangesNoBit) {
+    for (const double attraction : {0.0, 0.02}) {
+        SCOPED_TRACE(testing::Message() << "attraction " << attraction);
+        double L = 0.0;
+        dem::Particles start = demtest::denseLattice(14, L);
+        std::mt19937_64 rng(5);
+        std::uniform_real_distribution<double> factor(0.7, 1.3);
+        for (double& m : start.mass)
+            m *= factor(rng);
+        const dem::ContactParameters law =
+            demtest::contactParameters(1.0, 0.5, 0.5, 0.5, attraction);
+        const dem::LeesEdwardsBox box(L, L, 0.05, 2.5e-2);
+        dem::SimulationSettings large = demtest::settingsWithSkin(0.2);
+        large.large_system_from = 0;
+        ASSERT_LT(start.size(), dem::ForceField::kLargeSystemPositions);
+        dem::Simulation in_cache(start, box, law, demtest::settingsWithSkin(0.2));
+        dem::Simulation beyond(start, box, law, large);
+        in_cache.setup(false);
+        beyond.setup(false);
+        for (int step = 1; step <= 300; ++step) {
+            in_cache.step(false);
+            beyond.step(false);
+            expectSameState(in_cache, beyond, step);
+            if (HasFatalFailure()) return;
+        }
+        EXPECT_GT(in_cache.exportHistory().size(), 50u) << "too few contacts to damp";
+    }
 }
 
 } // namespace

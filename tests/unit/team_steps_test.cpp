@@ -134,13 +134,14 @@ TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnThreeThreads) {
     expectAdvanceMatchesSteps(shearedScene(0.0), 3);
 }
 
-// A system large enough that the kernel prefetches the blocks ahead (ForceField::
-// kPrefetchFromPositions), with the team's halo redirecting the entries the prefetch reads.
+// A system large enough for the kernel's large-system variant (ForceField::kLargeSystemPositions:
+// it prefetches the blocks ahead, and computes eta_n from the masses), with the team's halo
+// redirecting the entries the prefetch reads.
 TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnALargeSystem) {
     Scene large;
     double length = 0.0;
     large.start = demtest::denseLattice(314, length);
-    ASSERT_GE(large.start.size(), dem::ForceField::kPrefetchFromPositions);
+    ASSERT_GE(large.start.size(), dem::ForceField::kLargeSystemPositions);
     large.box = dem::LeesEdwardsBox(length, length, 0.05, 2.5e-3);
     large.law = demtest::contactParameters(1.0, 0.5, 0.5, 0.5, 0.02);
     large.settings = demtest::settingsWithSkin(0.2);
