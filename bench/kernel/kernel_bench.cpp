@@ -2,15 +2,18 @@
 // measured without the trajectory changing under it, and the whole time step beside it.
 //
 // Usage: dem-bench-kernel DATA_FILE [warm-up steps] [repetitions] [attraction a]
-// (the paper's model, dry unless a is given, rate 1e-4, dt 2.5e-3; threads from OMP_NUM_THREADS). The state after the warm-up
-// steps is frozen; each repetition evaluates the forces and advances the springs as a time step
-// does, then puts the springs back. The time step is timed as Simulation::step() and as
-// Simulation::advance(). The machine is noisy: compare builds interleaved, min of runs.
-// The force evaluation runs on a list built afresh from the warmed-up state, whose kernel order is
-// not the storage order the simulation renumbered to at its last build, so its force writes
-// scatter a little, and it also copies the springs back between repetitions: beyond the caches the
-// line can exceed a whole step (N = 65536: 16 to 18 ns against 15 to 17), so judge large systems by
-// the time-step lines.
+// (the paper's model, dry unless a is given, rate 1e-4, dt 2.5e-3; threads from OMP_NUM_THREADS).
+// The state after the warm-up steps is frozen; each repetition evaluates the forces and advances
+// the springs as a time step does, then puts the springs back. The time step is timed as
+// Simulation::step() and as Simulation::advance(). The machine is noisy: compare builds
+// interleaved, min of runs. The force evaluation runs on a list built afresh from the warmed-up
+// state, whose kernel order is not the storage order the simulation renumbered to at its last
+// build, so its force writes scatter a little, and it also copies the springs back between
+// repetitions: beyond the caches the line can exceed a whole step (N = 65536: 16 to 18 ns against
+// 15 to 17), so judge large systems by the time-step lines. A third line times the kernel's loads
+// and stores alone, without its arithmetic (loadsAlone): how much of the cost of a large system is
+// moving its data.
+#include "libdem/contact/pair_kernel.hpp"
 #include "libdem/io/lammps_data.hpp"
 #include "libdem/sim/simulation.hpp"
 
@@ -25,6 +28,84 @@ namespace {
 
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+/// The pair kernel's memory traffic without its arithmetic: the same traversal of the blocks and
+/// their reachable slots, the same prefetches, loads (own and neighbour records, transposed; row
+/// lengths; entries; springs; damping coefficients where the kernel reads them) and stores (springs
+/// of the slots it reads, forces). Returns seconds per evaluation, best of 5 rounds. What a system
+/// beyond the caches pays for this alone bounds what any arithmetic could win back.
+double loadsAlone(const dem::NeighborList& list, const std::vector<dem::simd::ParticleRecord>& recs,
+                  dem::TangentialHistory& springs, const std::vector<double>& eta_n,
+                  dem::Particles& p, double approach, bool large, int reps) {
+    using namespace dem;
+    constexpr int W = simd::kLanes;
+    const std::uint32_t* nbr = list.slotNeighbors();
+    const double* lengths = list.rowLengths();
+    const std::uint32_t* order = list.kernelOrder().data();
+    const simd::ParticleRecord* rec = recs.data();
+    double* hx = springs.sx.empty() ? nullptr : springs.sx.data();
+    double* hy = springs.sy.empty() ? nullptr : springs.sy.data();
+    const double* eta = eta_n.empty() ? nullptr : eta_n.data();
+    const std::size_t blocks = list.blockCount(), n = p.size();
+    double best = 1e30;
+    for (int round = 0; round < 5; ++round) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int r = 0; r < reps / 5; ++r)
+            for (std::size_t b = 0; b < blocks; ++b) {
+                if (large) {
+                    if (b + contact::kTableAhead < blocks) {
+                        const std::size_t ahead = list.blockStart(b + contact::kTableAhead);
+                        for (std::uint32_t s = 0; s < list.blockSlots(b + contact::kTableAhead);
+                             ++s) {
+                            const std::size_t e = ahead + std::size_t{s} * W;
+                            __builtin_prefetch(nbr + e);
+                            if (hx) {
+                                __builtin_prefetch(hx + e, 1);
+                                __builtin_prefetch(hx + e + W / 2, 1);
+                                __builtin_prefetch(hy + e, 1);
+                                __builtin_prefetch(hy + e + W / 2, 1);
+                            }
+                        }
+                    }
+                    if (b + contact::kRecordsAhead < blocks) {
+                        const std::size_t ahead = list.blockStart(b + contact::kRecordsAhead);
+                        const std::uint32_t reach =
+                            list.reachableSlots(b + contact::kRecordsAhead, approach);
+                        for (std::uint32_t s = 0; s < reach; ++s)
+                            for (int l = 0; l < W; ++l)
+                                __builtin_prefetch(rec + nbr[ahead + std::size_t{s} * W + l]);
+                    }
+                }
+                std::uint32_t own[W];
+                for (int l = 0; l < W; ++l)
+                    own[l] = static_cast<std::uint32_t>(b * W + l);
+                const simd::RecordLanes I = simd::loadTransposed(rec, own);
+                simd::VecD sum = I.x + I.y + I.vx + simd::load(lengths + b * W);
+                const std::uint32_t slots = list.reachableSlots(b, approach);
+                const std::size_t first = list.blockStart(b);
+                for (std::uint32_t s = 0; s < slots; ++s) {
+                    const std::size_t e = first + std::size_t{s} * W;
+                    const simd::RecordLanes J = simd::loadTransposed(rec, nbr + e);
+                    sum = sum + J.x + J.y + J.vx + J.vy + J.radius + J.radius_omega;
+                    if (eta) sum = sum + simd::load(eta + e);
+                    if (hx) { // stored back as the kernel stores the springs it advances
+                        const simd::VecD sx = simd::load(hx + e), sy = simd::load(hy + e);
+                        sum = sum + sx + sy;
+                        simd::store(hx + e, sx);
+                        simd::store(hy + e, sy);
+                    }
+                }
+                for (int l = 0; l < W && b * W + l < n; ++l) {
+                    const std::uint32_t i = order[b * W + l];
+                    p.fx[i] = sum.lo[l % 8];
+                    p.fy[i] = sum.hi[l % 8];
+                    p.torque[i] = sum.lo[(l + 1) % 8];
+                }
+            }
+        best = std::min(best, seconds(t0) / (reps / 5));
+    }
+    return best;
 }
 
 } // namespace
@@ -71,6 +152,18 @@ int main(int argc, char** argv) try {
     const double n = static_cast<double>(p.size());
     std::printf("force evaluation: %.2f ns per particle (N = %zu, best of 5 rounds)\n",
                 best * 1e9 / n, p.size());
+    {
+        dem::TangentialHistory scratch = springs;
+        const bool large = ff.largeSystem(list);
+        // The damping table, where the kernel reads one (ForceField::prepare's values).
+        std::vector<double> eta_n;
+        if (!large && c.hasDamping()) eta_n.assign(list.tableSize(), 1.0);
+        const double loads =
+            loadsAlone(list, records, scratch, eta_n, p, list.approach(), large, reps);
+        std::printf(
+            "the kernel's loads and stores alone: %.2f ns per particle (best of 5 rounds)\n",
+            loads * 1e9 / n);
+    }
 
     // Steps one call at a time (as a caller that looks at every step) and in runs (as dem-sim
     // runs the steps between two samples), alternately, best of 5 rounds each.

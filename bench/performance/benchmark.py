@@ -92,6 +92,17 @@ def marginal_cost(sim, data, rate, steps, reps, work):
     return max(min(times[2]) - min(times[1]), 1e-9), builds
 
 
+def kernel_and_loads(build, data_file, n, quick):
+    """dem-bench-kernel on a fixed state: ns per particle of the force evaluation, and of its loads
+    and stores alone (the same traversal without the arithmetic)."""
+    reps = 10 if quick else max(10, int(2e7 / n))
+    out, _ = run([os.path.join(build, "bench", "dem-bench-kernel"), data_file, "100", str(reps)],
+                 env=dict(os.environ, OMP_NUM_THREADS="1"))
+    force = float(re.search(r"force evaluation: ([0-9.]+) ns", out).group(1))
+    loads = float(re.search(r"loads and stores alone: ([0-9.]+) ns", out).group(1))
+    return force, loads
+
+
 def machine_probe(build):
     """What the machine gives two threads now (bench/machine): vector and scalar speed-ups, line round trip."""
     out, _ = run([os.path.join(build, "bench", "dem-bench-machine")])
@@ -204,7 +215,10 @@ def targets_section(rows, scaling, effect_rows):
     if len(scaling) > 1:
         lines.append(f"- cost per particle-step from N = {scaling[0]['N']} to {scaling[-1]['N']}: "
                      f"{scaling[0]['ns']:.0f} to {scaling[-1]['ns']:.0f} ns relaxed, {scaling[0]['sheared_ns']:.0f} to "
-                     f"{scaling[-1]['sheared_ns']:.0f} ns sheared with list builds (target: flat)")
+                     f"{scaling[-1]['sheared_ns']:.0f} ns sheared with list builds (target: flat); the force "
+                     f"evaluation's loads and stores alone grow from {scaling[0]['loads_ns']:.1f} to "
+                     f"{scaling[-1]['loads_ns']:.1f} ns while the whole evaluation grows from "
+                     f"{scaling[0]['kernel_ns']:.1f} to {scaling[-1]['kernel_ns']:.1f} ns")
     return "\n".join(lines) + "\n"
 
 
@@ -447,12 +461,15 @@ def main():
             tile(sheared_base[src], sheared, k, sheared_rate)
         s_sheared = 100 if args.quick else max(1000, int(2e8 / size / 10))
         sheared_loop, sheared_builds = marginal_cost(sim, sheared, sheared_rate, s_sheared, reps, work)
+        kernel_ns, loads_ns = kernel_and_loads(build, path, size, args.quick)
         scaling.append(dict(N=size, steps=s, ns=1e9 * loop / (size * s), bytes=1024 * rss / size,
                             sheared_steps=s_sheared, sheared_ns=1e9 * sheared_loop / (size * s_sheared),
-                            builds_per_1000=1000.0 * sheared_builds / (2 * s_sheared)))
+                            builds_per_1000=1000.0 * sheared_builds / (2 * s_sheared),
+                            kernel_ns=kernel_ns, loads_ns=loads_ns))
         r = scaling[-1]
         print(f"N {size}: {r['ns']:.1f} ns per particle-step, sheared {r['sheared_ns']:.1f} ns "
-              f"({r['builds_per_1000']:.2f} list builds per 1000 steps), {r['bytes']:.0f} bytes per particle", flush=True)
+              f"({r['builds_per_1000']:.2f} list builds per 1000 steps), {r['bytes']:.0f} bytes per particle; "
+              f"force evaluation {kernel_ns:.1f} ns, its loads and stores alone {loads_ns:.1f} ns", flush=True)
 
     machine = f"{os.cpu_count()} cores, " + next(
         (l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
@@ -503,12 +520,17 @@ is the whole command. These machines are noisy: compare within a row.
                 "relaxed configurations at rate 1e-4 (too few steps for a list build); systems above 8192 tile\n"
                 "them. *Sheared*: the same configurations sheared to strain 0.3 at rate 1e-3 (N = 1024 and 8192),\n"
                 "tiled as their Lees-Edwards images for the larger systems, run on at rate 1e-3 for long enough\n"
-                "that list builds (counted over the 2s-step run) are part of the cost, as in a production run.\n\n"
+                "that list builds (counted over the 2s-step run) are part of the cost, as in a production run.\n"
+                "*Kernel*: `dem-bench-kernel` on the relaxed state, the force evaluation alone, and its loads and\n"
+                "stores alone: the same traversal, prefetches, transposed record loads, spring loads and stores\n"
+                "and force stores, without the arithmetic. Where the second grows with N, the data's way from\n"
+                "memory is what grows, not the work.\n\n"
                 "| N | relaxed: steps s | ns per particle-step | sheared: steps s | ns per particle-step | "
-                "list builds per 1000 steps | peak memory per particle [bytes] |\n|---|---|---|---|---|---|---|\n")
+                "list builds per 1000 steps | peak memory per particle [bytes] | kernel: force evaluation [ns] | "
+                "kernel: its loads and stores alone [ns] |\n|---|---|---|---|---|---|---|---|---|\n")
         for s in scaling:
             f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['sheared_steps']} | {s['sheared_ns']:.1f} | "
-                    f"{s['builds_per_1000']:.2f} | {s['bytes']:.0f} |\n")
+                    f"{s['builds_per_1000']:.2f} | {s['bytes']:.0f} | {s['kernel_ns']:.1f} | {s['loads_ns']:.1f} |\n")
         f.write("\n## Only the effects a scene calls for (one thread, phi = 0.80, rate 1e-4, dem-sim alone)\n\n"
                 "Each combination of effects (attraction, damping, friction, Lees-Edwards image terms, stress\n"
                 "sampling) is its own compiled kernel, chosen once at set-up. The dry scene runs the kernel without\n"
