@@ -244,9 +244,12 @@ def side_by_side(build, data_file, n, rate, steps, reps, work, label):
                 times[(a, threads)]["ours_loop"].append(l)
                 times[(a, threads)]["ours_wall"].append(w)
     ps = lambda t: n * steps / min(t)
+    spread = lambda t: max(t) / min(t) - 1.0  # slowest repetition over the fastest
     rows = []
     for a, threads in keys:
         rows.append(dict(label, rate=rate, a=a, threads=threads, machine=machine["vector_speedup"],
+                         ours_spread=spread(times[(a, threads)]["ours_loop"]),
+                         lmp_spread=spread(times[(a, threads)]["lmp_loop"]),
                          **{key: ps(value) for key, value in times[(a, threads)].items()}))
         r = rows[-1]
         print(f"{''.join(f'{k} {v} ' for k, v in label.items())}rate {rate:g} a {a:g} threads {threads}: "
@@ -293,7 +296,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build")
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--reps", type=int, help="interleaved repetitions (default 3; 1 with --quick)")
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--out", help="the page (default docs/performance.md; with --data, printed)")
     ap.add_argument("--workdir")
@@ -310,7 +313,9 @@ def main():
     work = args.workdir or tempfile.mkdtemp(prefix="dem-perf-")
     os.makedirs(work, exist_ok=True)
     steps = 300 if args.quick else args.steps
-    reps = 1 if args.quick else args.reps
+    if args.reps is not None and args.reps < 1:
+        sys.exit(f"benchmark: --reps {args.reps}: need at least one repetition")
+    reps = args.reps or (1 if args.quick else 3)
     if args.data:
         try:
             rates = [float(r) for r in args.rates.split(",")]
@@ -494,6 +499,15 @@ is the whole command. These machines are noisy: compare within a row.
             f.write(f"| {r['phi']} | {r['rate']:g} | {r['a']:g} | {r['threads']} | {r['lmp_loop']:.3g} | {r['ours_loop']:.3g} | "
                     f"{r['ours_loop'] / r['lmp_loop']:.2f} | {r['lmp_wall']:.3g} | {r['ours_wall']:.3g} | "
                     f"{r['ours_wall'] / r['lmp_wall']:.2f} | {r['machine']:.2f} |\n")
+        if reps > 1:
+            ours = sorted(r["ours_spread"] for r in rows)
+            lmp = sorted(r["lmp_spread"] for r in rows)
+            f.write(f"\nHow noisy the machine was: the slowest of a row's {reps} repetitions took "
+                    f"{100 * median(ours):.0f} % longer than the fastest at the median over the rows "
+                    f"for dem-sim (at most {100 * ours[-1]:.0f} %), {100 * median(lmp):.0f} % for LAMMPS "
+                    f"(at most {100 * lmp[-1]:.0f} %). A quiet machine gives a few per cent; tens of per cent "
+                    "mean a neighbour on the host took the cores for a while, and then even the best "
+                    "repetitions may be slow.\n")
         f.write("\nLAMMPS has no attraction: rows with a = 1e-3 compare cohesive dem-sim with the dry LAMMPS run of the same\n"
                 "repetitions (the same file). All four rows of a case (dry and cohesive, one thread and two) are\n"
                 "interleaved in every repetition.\n\n")
