@@ -176,6 +176,9 @@ def main():
     # anything, with the culprit named, and it never overwrites its --out.
     bench = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bench",
                                           "performance", "benchmark.py"), build]
+    r = run(bench + ["--reps", "0"])
+    check(r.returncode != 0 and "--reps 0" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+          "benchmark refuses --reps 0 in one line")
     r = run(bench + ["--data", "missing.data"])
     check(r.returncode != 0 and "missing.data" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
           "benchmark --data names a missing data file in one line")
