@@ -53,29 +53,13 @@ double loadsAlone(const dem::NeighborList& list, const std::vector<dem::simd::Pa
         const auto t0 = std::chrono::steady_clock::now();
         for (int r = 0; r < reps / 5; ++r)
             for (std::size_t b = 0; b < blocks; ++b) {
-                if (large) {
-                    if (b + contact::kTableAhead < blocks) {
-                        const std::size_t ahead = list.blockStart(b + contact::kTableAhead);
-                        for (std::uint32_t s = 0; s < list.blockSlots(b + contact::kTableAhead);
-                             ++s) {
-                            const std::size_t e = ahead + std::size_t{s} * W;
-                            __builtin_prefetch(nbr + e);
-                            if (hx) {
-                                __builtin_prefetch(hx + e, 1);
-                                __builtin_prefetch(hx + e + W / 2, 1);
-                                __builtin_prefetch(hy + e, 1);
-                                __builtin_prefetch(hy + e + W / 2, 1);
-                            }
-                        }
-                    }
-                    if (b + contact::kRecordsAhead < blocks) {
-                        const std::size_t ahead = list.blockStart(b + contact::kRecordsAhead);
-                        const std::uint32_t reach =
-                            list.reachableSlots(b + contact::kRecordsAhead, approach);
-                        for (std::uint32_t s = 0; s < reach; ++s)
-                            for (int l = 0; l < W; ++l)
-                                __builtin_prefetch(rec + nbr[ahead + std::size_t{s} * W + l]);
-                    }
+                if (large) { // the kernel's own prefetches (a large system has no eta table)
+                    if (hx)
+                        contact::prefetchBlocksAhead<false, true>(list, rec, nullptr, hx, hy, b,
+                                                                  blocks, approach);
+                    else
+                        contact::prefetchBlocksAhead<false, false>(list, rec, nullptr, nullptr,
+                                                                   nullptr, b, blocks, approach);
                 }
                 std::uint32_t own[W];
                 for (int l = 0; l < W; ++l)

@@ -48,6 +48,44 @@ struct VirialLanes : VirialSums<VecD, VecD> {
 /// from ForceField::kLargeSystemPositions on.
 inline constexpr std::size_t kTableAhead = 4, kRecordsAhead = 2;
 
+/// What block b asks the memory for (see above): the list entries of block b + kTableAhead, with
+/// their damping coefficients (EtaTable) and springs (Springs), and the records named by the
+/// reachable slots of block b + kRecordsAhead. Changes no result.
+template <bool EtaTable, bool Springs>
+[[gnu::always_inline]] inline void
+prefetchBlocksAhead(const NeighborList& list, const simd::ParticleRecord* rec, const double* eta_n,
+                    const double* hist_x, const double* hist_y, std::size_t b,
+                    std::size_t block_end, double approach) {
+    constexpr int W = simd::kLanes;
+    const std::uint32_t* nbr = list.slotNeighbors();
+    // The neighbours' records are where a large system waits: 90 % lie within 128 kernel
+    // positions, but the rest are spread too irregularly for the hardware to predict.
+    if (b + kTableAhead < block_end) {
+        const std::size_t ahead = list.blockStart(b + kTableAhead);
+        for (std::uint32_t s = 0; s < list.blockSlots(b + kTableAhead); ++s) {
+            const std::size_t e = ahead + std::size_t{s} * W;
+            __builtin_prefetch(nbr + e);
+            if constexpr (EtaTable) {
+                __builtin_prefetch(eta_n + e);
+                __builtin_prefetch(eta_n + e + W / 2);
+            }
+            if constexpr (Springs) {
+                __builtin_prefetch(hist_x + e, 1);
+                __builtin_prefetch(hist_x + e + W / 2, 1);
+                __builtin_prefetch(hist_y + e, 1);
+                __builtin_prefetch(hist_y + e + W / 2, 1);
+            }
+        }
+    }
+    if (b + kRecordsAhead < block_end) {
+        const std::size_t ahead = list.blockStart(b + kRecordsAhead);
+        const std::uint32_t reach = list.reachableSlots(b + kRecordsAhead, approach);
+        for (std::uint32_t s = 0; s < reach; ++s)
+            for (int l = 0; l < W; ++l)
+                __builtin_prefetch(rec + nbr[ahead + std::size_t{s} * W + l]);
+    }
+}
+
 /// Forces and torques on every particle from the list, written into p.fx, p.fy, p.torque (by
 /// storage index). `rec` holds the particles in kernel order (NeighborList::kernelOrder()),
 /// `eta_n` the damping coefficient m_red gamma_n of every list entry (read only with damping
@@ -85,33 +123,9 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
         [[maybe_unused]] VirialLanes acc;
 
         if (prefetch) {
-            // The neighbours' records are where a large system waits: 90 % lie within 128
-            // kernel positions, but the rest are spread too irregularly for the hardware to
-            // predict.
-            if (b + kTableAhead < block_end) {
-                const std::size_t ahead = list.blockStart(b + kTableAhead);
-                for (std::uint32_t s = 0; s < list.blockSlots(b + kTableAhead); ++s) {
-                    const std::size_t e = ahead + std::size_t{s} * W;
-                    __builtin_prefetch(nbr + e);
-                    if constexpr (Damping::enabled && !Damping::etaFromMasses) {
-                        __builtin_prefetch(eta_n + e);
-                        __builtin_prefetch(eta_n + e + W / 2);
-                    }
-                    if constexpr (Friction::hasHistory) {
-                        __builtin_prefetch(hist_x + e, 1);
-                        __builtin_prefetch(hist_x + e + W / 2, 1);
-                        __builtin_prefetch(hist_y + e, 1);
-                        __builtin_prefetch(hist_y + e + W / 2, 1);
-                    }
-                }
-            }
-            if (b + kRecordsAhead < block_end) {
-                const std::size_t ahead = list.blockStart(b + kRecordsAhead);
-                const std::uint32_t reach = list.reachableSlots(b + kRecordsAhead, approach);
-                for (std::uint32_t s = 0; s < reach; ++s)
-                    for (int l = 0; l < W; ++l)
-                        __builtin_prefetch(rec + nbr[ahead + std::size_t{s} * W + l]);
-            }
+            constexpr bool eta_table = Damping::enabled && !Damping::etaFromMasses;
+            prefetchBlocksAhead<eta_table, Friction::hasHistory>(list, rec, eta_n, hist_x, hist_y,
+                                                                 b, block_end, approach);
         }
         const std::uint32_t slots = list.reachableSlots(b, approach);
         const std::size_t first = list.blockStart(b); // once: the stores below may alias the list
