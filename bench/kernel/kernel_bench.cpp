@@ -139,7 +139,8 @@ int main(int argc, char** argv) try {
     {
         dem::TangentialHistory scratch = springs;
         const bool large = ff.largeSystem(list);
-        // The damping table, where the kernel reads one (ForceField::prepare's values).
+        // Where the kernel reads a damping table, one of its size (the values do not matter to
+        // the traffic; ForceField keeps its own table private).
         std::vector<double> eta_n;
         if (!large && c.hasDamping()) eta_n.assign(list.tableSize(), 1.0);
         const double loads =
