@@ -304,6 +304,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     // the other thread's share crossed cores: two threads filled no faster than one.)
     slot_neighbor_.resize(total);
     slot_gap_.resize(total / kLanes);
+    block_span_.resize(blocks);
     if (keep_history_) {
         history_.sx.resize(total);
         history_.sy.resize(total);
@@ -317,13 +318,18 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
             std::fill_n(history_.sx.begin() + static_cast<long>(first), entries, 0.0);
             std::fill_n(history_.sy.begin() + static_cast<long>(first), entries, 0.0);
         }
+        Span span{static_cast<std::uint32_t>(b * kLanes),
+                  static_cast<std::uint32_t>(b * kLanes + kLanes - 1)};
         for (std::size_t lane = 0; lane < kLanes; ++lane) {
             const std::size_t k = b * kLanes + lane;
             const std::size_t len = k < n ? rows_[k].size() : 0;
             for (std::size_t s = 0; s < block_slots_[b]; ++s) {
                 const std::size_t e = block_start_[b] + s * kLanes + lane;
-                slot_neighbor_[e] =
+                const std::uint32_t j =
                     s < len ? position_[rows_[k][s].j] : static_cast<std::uint32_t>(k);
+                slot_neighbor_[e] = j;
+                span.lowest = std::min(span.lowest, j);
+                span.highest = std::max(span.highest, j);
             }
             // Lanes of one block are written by one thread: the minimum needs no lock.
             for (std::size_t s = 0; s < len; ++s) {
@@ -346,6 +352,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
                 }
             }
         }
+        block_span_[b] = span;
     }
     approach_ = 0.0;
     build_x_ = p.x;

@@ -151,6 +151,13 @@ public:
     std::uint32_t redirectEntry(std::uint32_t e, std::uint32_t to) {
         return std::exchange(slot_neighbor_[e], to);
     }
+    /// The lowest and the highest kernel position that block b's entries name at the build, its
+    /// own positions included: a block whose span lies inside a range of positions reads nothing
+    /// outside it (what lets a team's halo skip most blocks when it lists its imports).
+    struct Span {
+        std::uint32_t lowest, highest;
+    };
+    Span blockNeighborSpan(std::size_t b) const { return block_span_[b]; }
     /// Row length at each kernel position, as doubles for lane comparisons.
     const double* rowLengths() const { return length_.data(); }
 
@@ -188,6 +195,7 @@ private:
     std::vector<std::uint32_t> position_; ///< storage index -> kernel position
     std::vector<std::uint32_t> block_slots_, block_start_;
     std::vector<std::uint32_t> slot_neighbor_;
+    std::vector<Span> block_span_; ///< per block, see blockNeighborSpan
     std::vector<double> length_;
     std::vector<double> slot_gap_; ///< per block and slot: smallest gap of its lanes at the build
     double approach_ = 0.0;        ///< largest approach bound since the build

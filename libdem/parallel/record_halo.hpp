@@ -46,6 +46,10 @@ public:
         r.imports.clear();
         r.entries.clear();
         for (std::size_t b = blocks.begin; b < blocks.end; ++b) {
+            // Most blocks read only their own thread's records: a restart after a rebalance
+            // then lists a thread's imports in a few us instead of a scan of all its entries.
+            const NeighborList::Span span = list.blockNeighborSpan(b);
+            if (span.lowest >= own.begin && span.highest < own.end) continue;
             const std::uint32_t first = list.blockStart(b);
             const std::uint32_t end = first + list.blockSlots(b) * simd::kLanes;
             for (std::uint32_t e = first; e < end; ++e)

@@ -158,6 +158,18 @@ void expectExactList(const dem::NeighborList& list, const dem::LeesEdwardsBox& b
     }
     EXPECT_EQ(list.entryCount(), total);
     EXPECT_GT(total, 0u);
+    // Each block's span: the lowest and highest kernel position its entries and lanes name.
+    constexpr std::uint32_t W = dem::NeighborList::kLanes;
+    for (std::size_t b = 0; b < list.blockCount(); ++b) {
+        std::uint32_t lowest = static_cast<std::uint32_t>(b) * W, highest = lowest + W - 1;
+        for (std::uint32_t e = list.blockStart(b); e < list.blockStart(b) + list.blockSlots(b) * W;
+             ++e) {
+            lowest = std::min(lowest, list.slotNeighbors()[e]);
+            highest = std::max(highest, list.slotNeighbors()[e]);
+        }
+        ASSERT_EQ(list.blockNeighborSpan(b).lowest, lowest) << "block " << b;
+        ASSERT_EQ(list.blockNeighborSpan(b).highest, highest) << "block " << b;
+    }
 }
 
 // Guards the cell-list build against brute force: sheared boxes, offsets near 0 and near Lx,
