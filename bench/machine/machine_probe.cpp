@@ -6,10 +6,19 @@
 // threads over one, the same for a latency-bound scalar loop (LAMMPS's kind, which two SMT
 // siblings run nearly twice as fast as one), and the time for a cache line to go from one thread
 // to the other and back. Usage: dem-bench-machine
+//
+// With --memory, instead: what one thread waits for a load that depends on the last one (a random
+// cycle through working sets of 0.5 to 256 MB: where the time jumps, the caches end), and how fast
+// it streams a large array from memory. Context for the scaling table: a system whose per-step
+// data outgrows the last cache runs at the memory's pace.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <numeric>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -112,9 +121,63 @@ double roundTripNs(int rounds) {
     return best;
 }
 
+/// Nanoseconds per load of a chase through `bytes` of memory, one 64-byte line at a time in a
+/// random cycle, so that neither the hardware prefetchers nor the out-of-order core can overlap
+/// two loads.
+double dependentLoadNs(std::size_t bytes) {
+    const std::size_t lines = bytes / 64;
+    std::vector<std::uint64_t> next(lines * 8);
+    std::vector<std::uint32_t> cycle(lines);
+    std::iota(cycle.begin(), cycle.end(), 0u);
+    std::shuffle(cycle.begin() + 1, cycle.end(), std::mt19937(7));
+    for (std::size_t k = 0; k < lines; ++k)
+        next[std::size_t{cycle[k]} * 8] = std::uint64_t{cycle[(k + 1) % lines]} * 8;
+    std::uint64_t at = 0;
+    for (std::size_t k = 0; k < lines; ++k) // once round: the working set is touched
+        at = next[at];
+    constexpr long kLoads = 2000000;
+    const auto t0 = Clock::now();
+    for (long k = 0; k < kLoads; ++k)
+        at = next[at];
+    const double ns = seconds(t0) / kLoads * 1e9;
+    if (at == 1) std::puts(""); // never (offsets are multiples of 8): the chase is used
+    return ns;
+}
+
+/// GB/s of one thread summing a 256 MB array (eight independent sums), the best of five passes.
+double streamingReadGBs() {
+    std::vector<double> a(std::size_t{32} << 20, 1.0);
+    double best = 0.0, total = 0.0;
+    for (int pass = 0; pass < 5; ++pass) {
+        double sum[8] = {};
+        const auto t0 = Clock::now();
+        for (std::size_t i = 0; i < a.size(); i += 8)
+            for (int k = 0; k < 8; ++k)
+                sum[k] += a[i + static_cast<std::size_t>(k)];
+        best = std::max(best, static_cast<double>(a.size() * sizeof(double)) / seconds(t0) / 1e9);
+        for (double v : sum)
+            total += v;
+    }
+    if (total == 42.0) std::puts(""); // never: the sums are used
+    return best;
+}
+
 } // namespace
 
-int main() {
+int main(int argc, char** argv) {
+    if (argc > 1 && std::strcmp(argv[1], "--memory") == 0) {
+        for (double mb : {0.5, 1.0, 2.0, 4.0, 8.0, 32.0, 256.0})
+            std::printf("dependent_load_ns_%gMB %.1f\n", mb,
+                        dependentLoadNs(static_cast<std::size_t>(mb * (1 << 20))));
+        std::printf("streaming_read_GBs %.1f\n", streamingReadGBs());
+        return 0;
+    }
+    if (argc > 1) {
+        std::fprintf(stderr,
+                     "dem-bench-machine: unknown option %s (usage: dem-bench-machine [--memory])\n",
+                     argv[1]);
+        return 2;
+    }
     const double vector = speedUp(vectorWork, 16000000, 3); // ~0.1 s a run, as a benchmark run
     const double scalar = speedUp(scalarWork, 16000000, 3);
     const double trip = roundTripNs(3);

@@ -7,8 +7,9 @@ disc, fix deform remap v) and dem-sim --from-lammps then run the same file for t
 in interleaved repetitions. Reported: particle-steps per second from the loop time (LAMMPS "Loop
 time"; dem-sim's shear-loop time, both without start-up) and from the whole process, and their
 ratio. LAMMPS has no cohesion, so cohesive dem-sim runs are compared with the dry LAMMPS run
-of the same file. A scaling table (dem-sim alone, N from 1024 to 524288 by tiling relaxed
-configurations) gives cost per particle-step and peak memory per particle.
+of the same file. A scaling table (one thread, N from 1024 to 524288 by tiling relaxed
+configurations) gives cost per particle-step of dem-sim and of LAMMPS on the same files, dem-sim's
+peak memory per particle, and what the machine's memory gives one thread.
 
 Usage: benchmark.py BUILD_DIR [--quick] [--reps R] [--steps S] [--out docs/performance.md]
        benchmark.py BUILD_DIR --data FILE [--rates 1e-4,1e-3] [--reps R] [--steps S] [--out PAGE]
@@ -78,18 +79,23 @@ def list_builds(demsim_out):
     return int(re.search(r"shear: [0-9]+ steps, .*?, ([0-9]+) list builds", demsim_out).group(1))
 
 
-def marginal_cost(sim, data, rate, steps, reps, work):
+def marginal_cost(sim, data, rate, steps, reps, work, peer_steps=0):
     """Marginal seconds of `steps` steps, one thread, dry: (t(2 steps) - t(steps)), the best of `reps`
     interleaved repetitions of each, which leaves out what a run pays once whatever its length (the
-    last frame and checkpoint, first touch of memory); and the list builds of the longer run."""
-    times, builds = {1: [], 2: []}, 0
+    last frame and checkpoint, first touch of memory); and the list builds of the longer run.
+    `peer_steps` > 0: LAMMPS on one rank runs the same file alike, interleaved in each repetition, and
+    its marginal seconds of `peer_steps` steps come third (else None)."""
+    times, peer, builds = {1: [], 2: []}, {1: [], 2: []}, 0
     for _ in range(reps):
         for f in (1, 2):
             t, _, text = demsim_output(sim, data, rate, f * steps, 1, 0.0, work)
             times[f].append(t)
             if f == 2:
                 builds = list_builds(text)
-    return max(min(times[2]) - min(times[1]), 1e-9), builds
+            if peer_steps:
+                peer[f].append(lammps(data, rate, f * peer_steps, 1)[0])
+    peer_cost = max(min(peer[2]) - min(peer[1]), 1e-9) if peer_steps else None
+    return max(min(times[2]) - min(times[1]), 1e-9), builds, peer_cost
 
 
 def kernel_and_loads(build, data_file, n, quick):
@@ -103,9 +109,10 @@ def kernel_and_loads(build, data_file, n, quick):
     return force, loads
 
 
-def machine_probe(build):
-    """What the machine gives two threads now (bench/machine): vector and scalar speed-ups, line round trip."""
-    out, _ = run([os.path.join(build, "bench", "dem-bench-machine")])
+def machine_probe(build, options=()):
+    """What the machine gives two threads now (bench/machine): vector and scalar speed-ups, line round trip;
+    with ["--memory"], one thread's dependent-load times by working set and its streaming bandwidth."""
+    out, _ = run([os.path.join(build, "bench", "dem-bench-machine")] + list(options))
     return {key: float(value) for key, value in (line.split() for line in out.split("\n") if line.strip())}
 
 
@@ -215,7 +222,8 @@ def targets_section(rows, scaling, effect_rows):
     if len(scaling) > 1:
         lines.append(f"- cost per particle-step from N = {scaling[0]['N']} to {scaling[-1]['N']}: "
                      f"{scaling[0]['ns']:.0f} to {scaling[-1]['ns']:.0f} ns relaxed, {scaling[0]['sheared_ns']:.0f} to "
-                     f"{scaling[-1]['sheared_ns']:.0f} ns sheared with list builds (target: flat); the force "
+                     f"{scaling[-1]['sheared_ns']:.0f} ns sheared with list builds (target: flat); LAMMPS on the "
+                     f"same relaxed files from {scaling[0]['peer_ns']:.0f} to {scaling[-1]['peer_ns']:.0f} ns; the force "
                      f"evaluation's loads and stores alone grow from {scaling[0]['loads_ns']:.1f} to "
                      f"{scaling[-1]['loads_ns']:.1f} ns while the whole evaluation grows from "
                      f"{scaling[0]['kernel_ns']:.1f} to {scaling[-1]['kernel_ns']:.1f} ns")
@@ -455,7 +463,9 @@ def main():
         if k > 1 and not os.path.exists(path):
             tile(src, path, k)
         s = max(50, int(2e8 / size / 10)) if not args.quick else 100
-        loop = marginal_cost(sim, path, 1e-4, s, reps, work)[0]
+        # LAMMPS alike on the same file, a few seconds a run (it takes about 5 times longer a step).
+        s_peer = 40 if args.quick else max(40, int(4e7 / size))
+        loop, _, peer_loop = marginal_cost(sim, path, 1e-4, s, reps, work, s_peer)
         out_file = os.path.join(work, "bench-run.h5")
         os.remove(out_file)
         rss = peak_rss_kib([sim, "--from-lammps", path, "--shear-rate", "1e-4", "--steps", "20", "--checkpoint-wall", "0",
@@ -465,17 +475,19 @@ def main():
         if k > 1 and not os.path.exists(sheared):
             tile(sheared_base[src], sheared, k, sheared_rate)
         s_sheared = 100 if args.quick else max(1000, int(2e8 / size / 10))
-        sheared_loop, sheared_builds = marginal_cost(sim, sheared, sheared_rate, s_sheared, reps, work)
+        sheared_loop, sheared_builds, _ = marginal_cost(sim, sheared, sheared_rate, s_sheared, reps, work)
         kernel_ns, loads_ns = kernel_and_loads(build, path, size, args.quick)
         scaling.append(dict(N=size, steps=s, ns=1e9 * loop / (size * s), bytes=1024 * rss / size,
                             sheared_steps=s_sheared, sheared_ns=1e9 * sheared_loop / (size * s_sheared),
                             builds_per_1000=1000.0 * sheared_builds / (2 * s_sheared),
-                            kernel_ns=kernel_ns, loads_ns=loads_ns))
+                            kernel_ns=kernel_ns, loads_ns=loads_ns, peer_steps=s_peer,
+                            peer_ns=1e9 * peer_loop / (size * s_peer)))
         r = scaling[-1]
-        print(f"N {size}: {r['ns']:.1f} ns per particle-step, sheared {r['sheared_ns']:.1f} ns "
+        print(f"N {size}: {r['ns']:.1f} ns per particle-step (LAMMPS {r['peer_ns']:.1f}), sheared {r['sheared_ns']:.1f} ns "
               f"({r['builds_per_1000']:.2f} list builds per 1000 steps), {r['bytes']:.0f} bytes per particle; "
               f"force evaluation {kernel_ns:.1f} ns, its loads and stores alone {loads_ns:.1f} ns", flush=True)
 
+    memory = machine_probe(build, ["--memory"])
     machine = f"{os.cpu_count()} cores, " + next(
         (l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
     lmp_version = subprocess.run(["lmp", "-h"], capture_output=True, text=True).stdout.splitlines()
@@ -528,7 +540,7 @@ is the whole command. These machines are noisy: compare within a row.
         if len(lammps_rows) == 2:
             f.write(f"\nTwo threads over one on this file: {lammps_rows[1]['ours_loop'] / lammps_rows[0]['ours_loop']:.2f} "
                     f"(LAMMPS's two ranks: {lammps_rows[1]['lmp_loop'] / lammps_rows[0]['lmp_loop']:.2f}).\n\n")
-        f.write("## Scaling (dem-sim alone, one thread, dry, phi = 0.80)\n\n"
+        f.write("## Scaling (one thread, dry, phi = 0.80, LAMMPS beside dem-sim)\n\n"
                 "Marginal cost per particle-step: runs of s and 2s steps, (t(2s) - t(s)) / (N s), so that what a run\n"
                 "pays once (its last frame and checkpoint, first touch of memory) is left out. *Relaxed*: the\n"
                 "relaxed configurations at rate 1e-4 (too few steps for a list build); systems above 8192 tile\n"
@@ -538,13 +550,23 @@ is the whole command. These machines are noisy: compare within a row.
                 "*Kernel*: `dem-bench-kernel` on the relaxed state, the force evaluation alone, and its loads and\n"
                 "stores alone: the same traversal, prefetches, transposed record loads, spring loads and stores\n"
                 "and force stores, without the arithmetic. Where the second grows with N, the data's way from\n"
-                "memory is what grows, not the work.\n\n"
-                "| N | relaxed: steps s | ns per particle-step | sheared: steps s | ns per particle-step | "
+                "memory is what grows, not the work. *LAMMPS*: stock LAMMPS on one rank, the relaxed files, the same\n"
+                "marginal cost, interleaved with dem-sim's runs in each repetition.\n\n"
+                "| N | relaxed: steps s | ns per particle-step | LAMMPS: ns per particle-step | LAMMPS over dem-sim | "
+                "sheared: steps s | ns per particle-step | "
                 "list builds per 1000 steps | peak memory per particle [bytes] | kernel: force evaluation [ns] | "
-                "kernel: its loads and stores alone [ns] |\n|---|---|---|---|---|---|---|---|---|\n")
+                "kernel: its loads and stores alone [ns] |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
         for s in scaling:
-            f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['sheared_steps']} | {s['sheared_ns']:.1f} | "
+            f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['peer_ns']:.1f} | {s['peer_ns'] / s['ns']:.2f} | "
+                    f"{s['sheared_steps']} | {s['sheared_ns']:.1f} | "
                     f"{s['builds_per_1000']:.2f} | {s['bytes']:.0f} | {s['kernel_ns']:.1f} | {s['loads_ns']:.1f} |\n")
+        ladder = sorted(((float(k[len("dependent_load_ns_"):-2]), v) for k, v in memory.items()
+                         if k.startswith("dependent_load_ns_")))
+        f.write("\nWhat this machine's memory gave one thread just after (`dem-bench-machine --memory`): a load that\n"
+                "depends on the one before took " + ", ".join(f"{v:.0f} ns at {mb:g} MB" for mb, v in ladder) +
+                f" of working set, and a large array streamed at {memory['streaming_read_GBs']:.0f} GB/s. Where "
+                "the load time jumps, the last cache ends: a system whose step touches more than that (several hundred "
+                "bytes per particle, see below) runs at the memory's pace, and so does LAMMPS.\n")
         f.write("\n## Only the effects a scene calls for (one thread, phi = 0.80, rate 1e-4, dem-sim alone)\n\n"
                 "Each combination of effects (attraction, damping, friction, Lees-Edwards image terms, stress\n"
                 "sampling) is its own compiled kernel, chosen once at set-up. The dry scene runs the kernel without\n"
