@@ -197,6 +197,13 @@ def main():
     check(r.returncode != 0 and "notes.txt" in r.stderr and digest("notes.txt") == before,
           "benchmark --data never overwrites its --out=PAGE either")
 
+    # The machine probe: an unknown option is refused in one line that names it (its --memory
+    # ladder itself is timing, which the benchmark page reports and no test asserts).
+    probe = os.path.join(build, "bench", "dem-bench-machine")
+    r = run([probe, "--memroy"])
+    check(r.returncode != 0 and "--memroy" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+          "dem-bench-machine names an unknown option in one line")
+
     # A schema-1.1 file continued by this version keeps its version and layout; --verify then says
     # why its segments agree to round-off only (their checkpoints lack the 1.2 list record).
     sample = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "run-schema-1.1.h5")
