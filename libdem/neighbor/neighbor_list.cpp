@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include <omp.h>
+
 namespace dem {
 
 NeighborList::NeighborList(double max_range, double skin, bool keep_history, double range_factor)
@@ -46,7 +48,7 @@ bool NeighborList::advance(const DisplacementSpread& spread, const LeesEdwardsBo
 }
 
 void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
-                               std::vector<std::vector<Candidate>>& rows) {
+                               std::vector<CandidateRow>& rows) {
     const std::size_t n = p.size();
     const double range = listRange();
     if (!(range < 0.5 * box.lx() && range < 0.5 * box.ly())) {
@@ -70,29 +72,52 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
     };
     // Closest first relative to the pair's interaction range (r - l_ij: interacting pairs of any
     // sizes come first); ties by id, so the order depends on the positions alone.
-    auto finish = [](std::vector<Candidate>& row) {
-        std::sort(row.begin(), row.end(), [](const Candidate& a, const Candidate& b) {
+    // Returns the row's length.
+    auto finish = [](Candidate* first, Candidate* last) {
+        std::sort(first, last, [](const Candidate& a, const Candidate& b) {
             return a.gap != b.gap ? a.gap < b.gap : a.id < b.id;
         });
-        row.erase(std::unique(row.begin(), row.end(),
-                              [](const Candidate& a, const Candidate& b) { return a.j == b.j; }),
-                  row.end());
+        return static_cast<std::size_t>(
+            std::unique(first, last,
+                        [](const Candidate& a, const Candidate& b) { return a.j == b.j; }) -
+            first);
+    };
+    // Each thread appends its rows, one after the other, to a pool of its own: written in
+    // sequence, not into a small allocation per row scattered over the heap (which cost a build
+    // at N = 8192 in a run, caches cold, about 2.5 times what it costs warm).
+    std::vector<std::vector<Candidate>>& pools = scratch_.row_pools;
+    std::vector<std::uint32_t>& row_pool = scratch_.row_pool;
+    std::vector<std::size_t>& row_first = scratch_.row_first;
+    std::vector<std::uint32_t>& row_length = scratch_.row_length;
+    row_pool.resize(n);
+    row_first.resize(n);
+    row_length.resize(n);
+    auto rowsFromPools = [&] { // once the pools no longer grow
+        for (std::size_t k = 0; k < n; ++k)
+            rows[k] = CandidateRow(pools[row_pool[k]].data() + row_first[k], row_length[k]);
     };
 
     order_.resize(n);
     if (ncx < 3 || ncy < 3) {
         // Too few cells for a 3x3 stencil without double counting: all pairs, storage order.
+        pools.resize(1);
+        std::vector<Candidate>& pool = pools[0];
+        pool.clear();
         for (std::size_t k = 0; k < n; ++k) {
             order_[k] = static_cast<std::uint32_t>(k);
-            rows[k].clear();
+            const std::size_t start = pool.size();
             for (std::size_t j = 0; j < n; ++j) {
                 Candidate c;
                 if (j != k &&
                     candidate(p.x[k], p.y[k], p.radius[k], static_cast<std::uint32_t>(j), c))
-                    rows[k].push_back(c);
+                    pool.push_back(c);
             }
-            finish(rows[k]);
+            pool.resize(start + finish(pool.data() + start, pool.data() + pool.size()));
+            row_pool[k] = 0;
+            row_first[k] = start;
+            row_length[k] = static_cast<std::uint32_t>(pool.size() - start);
         }
+        rowsFromPools();
         return;
     }
 
@@ -136,13 +161,18 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
 
 #pragma omp parallel
     {
+#pragma omp single
+        pools.resize(static_cast<std::size_t>(omp_get_num_threads()));
+        // (the single's end waits for all: the pools exist)
+        const std::uint32_t t = static_cast<std::uint32_t>(omp_get_thread_num());
+        std::vector<Candidate>& pool = pools[t];
+        pool.clear();
         // Every particle of the stencil is written as a candidate and kept when it lies within
         // its pair's listing distance: no branch to mispredict (about a third are kept).
         std::vector<Candidate> stencil(64);
 #pragma omp for schedule(static)
         for (std::size_t k = 0; k < n; ++k) {
             const std::uint32_t i = order_[k];
-            std::vector<Candidate>& row = rows[k];
             std::size_t kept = 0;
             const double xi = p.x[i], yi = p.y[i], radius_i = p.radius[i];
             const int cyi = cellY(p.y[i]);
@@ -170,14 +200,18 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
                     }
                 }
             }
-            row.assign(stencil.begin(), stencil.begin() + static_cast<long>(kept));
-            finish(row);
+            kept = finish(stencil.data(), stencil.data() + kept);
+            row_pool[k] = t;
+            row_first[k] = pool.size();
+            row_length[k] = static_cast<std::uint32_t>(kept);
+            pool.insert(pool.end(), stencil.begin(), stencil.begin() + static_cast<long>(kept));
             std::uint32_t touching = 0;
-            for (const Candidate& c : row)
-                touching += c.gap < 0.0;
+            for (std::size_t c = 0; c < kept; ++c)
+                touching += stencil[c].gap < 0.0;
             contacts[k] = touching;
         }
     }
+    rowsFromPools();
     sortWindowsByLoad(rows);
 }
 
@@ -208,7 +242,7 @@ const std::vector<std::uint32_t>& NeighborList::hilbertRanks(int ncx, int ncy) {
     return scratch_.cell_rank;
 }
 
-void NeighborList::sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows) {
+void NeighborList::sortWindowsByLoad(std::vector<CandidateRow>& rows) {
     // Within windows of consecutive kernel positions (still spatially compact), order particles by
     // their number of contacts, so that the lanes of a block run out of contacts at about the same
     // slot. A function of the positions alone (stable sort of the cell order).
@@ -217,7 +251,7 @@ void NeighborList::sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows) 
     const std::vector<std::uint32_t>& contacts = scratch_.contacts;
     std::vector<std::uint32_t>& by_load = scratch_.by_load;
     std::vector<std::uint32_t>& sorted_order = scratch_.sorted_order;
-    std::vector<std::vector<Candidate>>& sorted_rows = scratch_.sorted_rows;
+    std::vector<CandidateRow>& sorted_rows = scratch_.sorted_rows;
     by_load.resize(n);
     sorted_order.resize(n);
     sorted_rows.resize(n);
@@ -232,7 +266,7 @@ void NeighborList::sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows) 
             [&](std::uint32_t a, std::uint32_t b) { return contacts[a] < contacts[b]; });
         for (std::size_t k = begin; k < end; ++k) {
             sorted_order[k] = order_[by_load[k]];
-            sorted_rows[k].swap(rows[by_load[k]]); // a window's rows stay in the window
+            sorted_rows[k] = rows[by_load[k]]; // a window's rows stay in the window
         }
     }
     order_.swap(sorted_order);

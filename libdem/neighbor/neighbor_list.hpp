@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -180,12 +181,14 @@ private:
         std::int64_t id;
         std::uint32_t j;
     };
+    /// One particle's candidates, closest first, in a pool of the build scratch.
+    using CandidateRow = std::span<Candidate>;
     void collectRows(const Particles& p, const LeesEdwardsBox& box,
-                     std::vector<std::vector<Candidate>>& rows);
+                     std::vector<CandidateRow>& rows);
     /// The cells of an ncx x ncy grid ranked along a Hilbert curve (cached for the grid).
     const std::vector<std::uint32_t>& hilbertRanks(int ncx, int ncy);
     /// Within windows of kernel positions, order particles by contact count (see collectRows).
-    void sortWindowsByLoad(std::vector<std::vector<Candidate>>& rows);
+    void sortWindowsByLoad(std::vector<CandidateRow>& rows);
 
     double max_range_;
     double skin_;
@@ -201,12 +204,17 @@ private:
     double approach_ = 0.0;        ///< largest approach bound since the build
     bool skip_unreachable_ = true;
     std::size_t entry_count_ = 0;
-    std::vector<std::vector<Candidate>> rows_; ///< build scratch, kept for its capacity
+    std::vector<CandidateRow> rows_; ///< build scratch: each particle's row, in scratch_'s pools
     /// More build scratch, kept for its capacity (a build allocates nothing once warm).
     struct BuildScratch {
         std::vector<std::uint32_t> cell_start, fill, by_load, contacts, sorted_order;
         std::vector<int> cell_of;
-        std::vector<std::vector<Candidate>> sorted_rows;
+        std::vector<CandidateRow> sorted_rows;
+        /// The rows themselves, each thread's one after the other in a pool of its own: row k
+        /// is row_length[k] candidates from row_first[k] of pool row_pool[k].
+        std::vector<std::vector<Candidate>> row_pools;
+        std::vector<std::uint32_t> row_pool, row_length;
+        std::vector<std::size_t> row_first;
         std::vector<double> renumbered;
         std::vector<std::uint32_t> cell_rank; ///< cell (row-major) -> position along the curve
         int rank_ncx = 0, rank_ncy = 0;       ///< the grid cell_rank is for
