@@ -8,8 +8,12 @@
 // into a halo of its own beyond the kernel positions, which its list entries point at while the
 // team runs: no thread then reads a line another thread writes, except the packed buffers. There,
 // N = 8192, two threads: 9.4 to 7.6 ns per particle-step; where the cores were 100 ns apart,
-// 6.9 to 7.0. (Non-temporal stores into the buffers gained 3 % more in the first case and lost
-// 4 % in the second.)
+// 6.9 to 7.0. The owner packs with non-temporal stores: where the cores were 450 to 490 ns apart
+// (the placement this VM gave in most sessions) they gained 2 % at the median of 8 interleaved
+// runs on two of three configurations (packing took 2.3 to 3.3 us a step with plain stores); an
+// earlier session measured 3 % there and a 4 % loss where the cores were 100 ns apart, which
+// still leaves two threads near 1.9 times one. The slow placement is the one that decides
+// whether two threads gain 1.7.
 #include "libdem/neighbor/neighbor_list.hpp"
 #include "libdem/parallel/team.hpp"
 #include "libdem/simd/lanes.hpp"
@@ -19,6 +23,10 @@
 #include <cstdint>
 #include <cstring>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace dem::parallel {
 
@@ -97,7 +105,9 @@ public:
             list.redirectEntry(entry.e, r.imports[entry.import]);
     }
 
-    /// Owner `t` writes what every other thread of the `team` imports from its `records`.
+    /// Owner `t` writes what every other thread of the `team` imports from its `records`, with
+    /// non-temporal stores: the buffer's lines were last read by their reader, on the other core,
+    /// and a plain store would first wait for that copy to be invalidated, line by line.
     void pack(int t, const simd::ParticleRecord* records, int team, unsigned parity) {
         for (int u = 0; u < team; ++u) {
             if (u == t) continue;
@@ -105,8 +115,9 @@ public:
             simd::ParticleRecord* inbox = r.inbox[parity & 1u].data();
             const std::size_t end = r.from[static_cast<std::size_t>(t) + 1];
             for (std::size_t k = r.from[static_cast<std::size_t>(t)]; k < end; ++k)
-                inbox[k] = records[r.imports[k]];
+                streamRecord(records[r.imports[k]], inbox[k]);
         }
+        streamFence(); // the stores are complete before the team's barrier publishes them
     }
 
     /// Reader `u` copies its imports into its halo in `records`.
@@ -122,6 +133,26 @@ public:
     }
 
 private:
+    /// dst = src, one whole line, bypassing the caches where the instruction set allows.
+    static void streamRecord(const simd::ParticleRecord& src, simd::ParticleRecord& dst) {
+#if defined(__AVX512F__)
+        _mm512_stream_pd(reinterpret_cast<double*>(&dst),
+                         _mm512_load_pd(reinterpret_cast<const double*>(&src)));
+#elif defined(__SSE2__)
+        const double* from = reinterpret_cast<const double*>(&src);
+        double* to = reinterpret_cast<double*>(&dst);
+        for (int q = 0; q < 8; q += 2)
+            _mm_stream_pd(to + q, _mm_load_pd(from + q));
+#else
+        dst = src;
+#endif
+    }
+    /// Non-temporal stores are weakly ordered: the barrier's release does not cover them.
+    static void streamFence() {
+#if defined(__SSE2__)
+        _mm_sfence();
+#endif
+    }
     struct Entry {
         std::uint32_t e;      ///< list entry
         std::uint32_t import; ///< its place among the imports

@@ -4,8 +4,8 @@ warnings and give bit for bit the results of the native build: the pair kernel's
 IEEE operations however wide the host's vectors are.
 
 Configures and builds dem-sim in WORKDIR/build with DEM_NATIVE=OFF, runs one cohesive, frictional,
-sheared scene (preparation included) with both builds, and compares every checkpoint state, spring
-and observable exactly.
+sheared scene (preparation included) with both builds (the portable one also on two threads), and
+compares every checkpoint state, spring and observable exactly.
 
 Usage: check_portable.py BUILD_DIR SOURCE_DIR --workdir DIR
 """
@@ -47,22 +47,25 @@ def main():
              "--steps", "400", "--sample-interval", "50", "--frame-interval", "200", "--checkpoint-interval", "100",
              "-q"]
     files = {}
-    for name, b in (("native", args.build), ("portable", portable)):
+    # The portable build also on two threads: its team steps pack the halo with SSE2 stores.
+    runs = (("native", args.build, "1"), ("portable", portable, "1"), ("portable-2-threads", portable, "2"))
+    for name, b, threads in runs:
         files[name] = os.path.join(args.workdir, f"{name}.h5")
-        r = subprocess.run([os.path.join(b, "tools", "dem-sim")] + scene + ["--out", files[name]],
-                           capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        r = subprocess.run([os.path.join(b, "tools", "dem-sim")] + scene + ["--threads", threads, "--out", files[name]],
+                           capture_output=True, text=True)
         if r.returncode != 0:
             sys.exit(f"FAIL the {name} run:\n{r.stderr[-2000:]}")
     compared = 0
-    with h5py.File(files["native"], "r") as a, h5py.File(files["portable"], "r") as b:
-        names = ["checkpoints/state", "checkpoints/contact_springs", "checkpoints/contact_ids",
-                 "checkpoints/list_positions", "particles/all/position/value", "particles/all/force/value"]
-        names += [f"observables/{k}/value" for k in a["observables"]]
-        for name in names:
-            x, y = np.asarray(a[name]), np.asarray(b[name])
-            if x.shape != y.shape or x.tobytes() != y.tobytes():
-                failures.append(f"{name} differs between the native and the portable build")
-            compared += 1
+    for other in ("portable", "portable-2-threads"):
+        with h5py.File(files["native"], "r") as a, h5py.File(files[other], "r") as b:
+            names = ["checkpoints/state", "checkpoints/contact_springs", "checkpoints/contact_ids",
+                     "checkpoints/list_positions", "particles/all/position/value", "particles/all/force/value"]
+            names += [f"observables/{k}/value" for k in a["observables"]]
+            for name in names:
+                x, y = np.asarray(a[name]), np.asarray(b[name])
+                if x.shape != y.shape or x.tobytes() != y.tobytes():
+                    failures.append(f"{name} differs between the native build and the {other} run")
+                compared += 1
     for f in failures:
         print("FAIL", f)
     print(f"{compared} datasets compared bit for bit; {len(failures)} failures")
