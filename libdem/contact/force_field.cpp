@@ -2,6 +2,7 @@
 
 #include "libdem/contact/pair_kernel.hpp"
 #include "libdem/parallel/team.hpp"
+#include "libdem/state/overwrite_buffer.hpp"
 
 #include <omp.h>
 
@@ -149,7 +150,7 @@ void ForceField::prepare(const std::vector<simd::ParticleRecord>& records,
     if (!params_.hasDamping() || largeSystem(list) || eta_n_build_ == list.buildCount()) return;
     // Per list entry, once per build: the kernel then divides only where it must.
     const simd::ParticleRecord* rec = records.data();
-    eta_n_.assign(list.tableSize(), 0.0);
+    resizeForOverwrite(eta_n_, list.tableSize()); // every entry is written below
     const std::uint32_t* nbr = list.slotNeighbors();
     const double gamma_n = params_.gamma_n;
 #pragma omp parallel for schedule(static)

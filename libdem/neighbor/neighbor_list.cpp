@@ -1,4 +1,5 @@
 #include "libdem/neighbor/neighbor_list.hpp"
+#include "libdem/state/overwrite_buffer.hpp"
 
 #include "libdem/neighbor/hilbert_curve.hpp"
 
@@ -298,7 +299,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
         }
         for (std::size_t i = 0; i < n; ++i)
             old_first[i + 1] += old_first[i];
-        old_springs.resize(old_first[n]);
+        resizeForOverwrite(old_springs, old_first[n]);
 #pragma omp parallel for schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
             const Row r = row(i);
@@ -336,14 +337,15 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     // Sized here, filled below by the thread that owns each block: written once, from the core
     // whose kernel will read them. (Zeroed here by one thread first, they were written twice and
     // the other thread's share crossed cores: two threads filled no faster than one.)
-    slot_neighbor_.resize(total);
-    slot_gap_.resize(total / kLanes);
-    block_span_.resize(blocks);
+    resizeForOverwrite(slot_neighbor_, total);
+    resizeForOverwrite(slot_gap_, total / kLanes);
+    resizeForOverwrite(block_span_, blocks);
     if (keep_history_) {
-        history_.sx.resize(total);
-        history_.sy.resize(total);
+        resizeForOverwrite(history_.sx, total);
+        resizeForOverwrite(history_.sy, total);
     }
-#pragma omp parallel for schedule(static)
+    std::size_t touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t b = 0; b < blocks; ++b) {
         const std::size_t first = block_start_[b], entries = std::size_t{block_slots_[b]} * kLanes;
         std::fill_n(slot_gap_.begin() + static_cast<long>(first / kLanes), block_slots_[b],
@@ -369,6 +371,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
             for (std::size_t s = 0; s < len; ++s) {
                 double& gap = slot_gap_[block_start_[b] / kLanes + s];
                 gap = std::min(gap, rows_[k][s].gap);
+                touching += rows_[k][s].gap < 0.0;
             }
             if (!carry || k >= n) continue;
             const std::uint32_t i = order_[k];
@@ -388,6 +391,9 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
         }
         block_span_[b] = span;
     }
+    // The next build carries about as many springs as there are contacts now (each counted from
+    // both sides): its buffer is ready before the steps that lead to it.
+    if (keep_history_) reserveTouched(carried_springs_, touching);
     approach_ = 0.0;
     build_x_ = p.x;
     build_y_ = p.y;

@@ -32,7 +32,12 @@ using VirialAccumulator = VirialSums<double, int>;
 
 class ParticleVirials {
 public:
-    void resize(std::size_t n) { per_particle_.assign(n, VirialAccumulator{}); }
+    void resize(std::size_t n) {
+        per_particle_.assign(n, VirialAccumulator{});
+        // Sized with the sample, not at the first renumbering: that comes with a list build
+        // inside the steps, where its first touch of the pages cost two threads 4 ms at N = 8192.
+        renumbered_.assign(n, VirialAccumulator{});
+    }
     std::size_t size() const { return per_particle_.size(); }
     void store(std::size_t i, const VirialAccumulator& a) { per_particle_[i] = a; }
     const VirialAccumulator& operator[](std::size_t i) const { return per_particle_[i]; }
