@@ -166,7 +166,11 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         pools.resize(static_cast<std::size_t>(omp_get_num_threads()));
         // (the single's end waits for all: the pools exist)
         const std::uint32_t t = static_cast<std::uint32_t>(omp_get_thread_num());
-        std::vector<Candidate>& pool = pools[t];
+        // Taken out for the loop: the pools' headers share a cache line, and every append moved
+        // it between the cores (rate 1e-2, N = 8192, 43 builds, two threads: this loop 71 -> 58
+        // ms, one thread 114 ms).
+        std::vector<Candidate> pool;
+        pool.swap(pools[t]);
         pool.clear();
         // Every particle of the stencil is written as a candidate and kept when it lies within
         // its pair's listing distance: no branch to mispredict (about a third are kept).
@@ -211,6 +215,7 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
                 touching += stencil[c].gap < 0.0;
             contacts[k] = touching;
         }
+        pools[t].swap(pool); // the rows point into its storage, which the swap keeps
     }
     rowsFromPools();
     sortWindowsByLoad(rows);
