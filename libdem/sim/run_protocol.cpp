@@ -79,16 +79,19 @@ public:
             // The steps that need nothing but the step itself run as one (Simulation::advance).
             const std::int64_t step =
                 nextStepToWatch(sim_.stepCount() + 1, target, cadence, last_checkpoint_strain);
-            const std::int64_t quiet = step - 1 - sim_.stepCount();
+            const bool frame = isFrameStep(step, target);
+            const bool sample = isSampleStep(step, target);
+            // A step watched only for progress, the wall clock or the signal runs with the quiet
+            // ones (the same bits): Simulation::step() would run it outside the team, which cost
+            // two threads 170 us against 67 us for a team step at N = 8192.
+            const std::int64_t quiet = step - sim_.stepCount() - (sample ? 1 : 0);
             if (quiet > 0) {
                 sim_.advance(quiet);
                 report_.steps_run += quiet;
             }
-            const bool frame = isFrameStep(step, target);
-            const bool sample = isSampleStep(step, target);
-            sim_.step(sample);
-            ++report_.steps_run;
             if (sample) {
+                sim_.step(true);
+                ++report_.steps_run;
                 if (!std::isfinite(sim_.observables().kinetic_energy))
                     throw std::runtime_error("non-finite kinetic energy at shear step " +
                                              std::to_string(step));
