@@ -304,7 +304,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build")
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--reps", type=int, help="interleaved repetitions (default 3; 1 with --quick)")
+    ap.add_argument("--reps", type=int, help="interleaved repetitions (default 3, with --data 5; 1 "
+                                             "with --quick)")
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--out", help="the page (default docs/performance.md; with --data, printed)")
     ap.add_argument("--workdir")
@@ -323,7 +324,10 @@ def main():
     steps = 300 if args.quick else args.steps
     if args.reps is not None and args.reps < 1:
         sys.exit(f"benchmark: --reps {args.reps}: need at least one repetition")
-    reps = args.reps or (1 if args.quick else 3)
+    # A file of one's own is one short table: five repetitions cost about a minute at N = 8192, and
+    # the best of five rides out more of this VM's slow phases (the two-thread rows of three
+    # repetitions scattered from 1.57 to 2.08 times one thread between cases of one run).
+    reps = args.reps or (1 if args.quick else 5 if args.data else 3)
     if args.data:
         try:
             rates = [float(r) for r in args.rates.split(",")]
