@@ -182,7 +182,7 @@ void ForceField::compute(const std::vector<simd::ParticleRecord>& records, Parti
                          const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
                          bool update_history) {
     prepare(records, list);
-    if (sample && sample->size() != p.size()) sample->resize(p.size());
+    if (sample) sample->beginSample(p.size());
     const double approach = list.approach();
 #pragma omp parallel
     {

@@ -30,30 +30,39 @@ template <class Real, class Count> struct VirialSums {
 };
 using VirialAccumulator = VirialSums<double, int>;
 
+/// The per-particle virials of the last sample. Entries stay where the sample stored them (the
+/// storage order of that step); a renumbering of the particles moves only an index to them, so a
+/// list build costs 4 bytes per particle here instead of a copy of all entries into a second table
+/// (136 bytes per particle kept, and 1.1 MB moved per build at N = 8192).
 class ParticleVirials {
 public:
-    void resize(std::size_t n) {
-        per_particle_.assign(n, VirialAccumulator{});
-        // Sized with the sample, not at the first renumbering: that comes with a list build
-        // inside the steps, where its first touch of the pages cost two threads 4 ms at N = 8192.
-        renumbered_.assign(n, VirialAccumulator{});
+    /// Ready for the sample of n particles that the pair kernel stores next (every entry).
+    void beginSample(std::size_t n) {
+        if (per_particle_.size() != n) per_particle_.assign(n, VirialAccumulator{});
+        entry_of_.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            entry_of_[i] = static_cast<std::uint32_t>(i);
     }
     std::size_t size() const { return per_particle_.size(); }
+    /// Particle i's sums, in the storage order of the sample step (between beginSample and the
+    /// next renumbering, the kernel's).
     void store(std::size_t i, const VirialAccumulator& a) { per_particle_[i] = a; }
-    const VirialAccumulator& operator[](std::size_t i) const { return per_particle_[i]; }
-    /// Follow a renumbering of the particles: entry k becomes the old entry old_of[k].
+    /// Particle i's sums, i in the present storage order.
+    const VirialAccumulator& operator[](std::size_t i) const { return per_particle_[entry_of_[i]]; }
+    /// Follow a renumbering of the particles: particle k is the old particle old_of[k].
     void renumber(const std::vector<std::uint32_t>& old_of) {
-        if (per_particle_.size() != old_of.size()) return; // nothing sampled yet
-        renumbered_.resize(old_of.size());                 // kept for its capacity
+        if (entry_of_.size() != old_of.size()) return; // nothing sampled yet
+        renumbered_.resize(old_of.size());             // kept for its capacity
 #pragma omp parallel for schedule(static)
         for (std::size_t k = 0; k < old_of.size(); ++k)
-            renumbered_[k] = per_particle_[old_of[k]];
-        per_particle_.swap(renumbered_);
+            renumbered_[k] = entry_of_[old_of[k]];
+        entry_of_.swap(renumbered_);
     }
 
 private:
-    std::vector<VirialAccumulator> per_particle_;
-    std::vector<VirialAccumulator> renumbered_;
+    std::vector<VirialAccumulator> per_particle_; ///< by storage index at the sample
+    std::vector<std::uint32_t> entry_of_;         ///< present storage index -> its entry
+    std::vector<std::uint32_t> renumbered_;
 };
 
 } // namespace dem

@@ -66,4 +66,28 @@ TEST(UnitDeferredKick, UnsampledStepsHandOutTheSameState) {
     EXPECT_GT(deferred.neighborList().buildCount(), 3) << "the run should rebuild its list";
 }
 
+// Guards ParticleVirials::renumber: the per-particle pressure of the last sample stays with its
+// particles while list builds renumber the storage, and a new sample replaces it.
+TEST(UnitDeferredKick, TheLastSamplesParticlePressureFollowsTheParticlesThroughListBuilds) {
+    const int side = 12;
+    const double spacing = 1.1;
+    const double length = side * spacing;
+    const dem::LeesEdwardsBox box(length, length, 0.05, 2e-3);
+    const dem::ContactParameters law = demtest::contactParameters(1.0, 1.0, 0.5, 0.5, 0.02);
+    dem::Simulation sim(jammedLattice(side, spacing), box, law, demtest::settingsWithSkin(0.2));
+    sim.setup(true);
+    const std::vector<double> sampled = sim.particlePressure(); // by id
+    std::size_t loaded = 0;
+    for (double p : sampled)
+        loaded += p != 0.0;
+    ASSERT_GT(loaded, sampled.size() / 2) << "the lattice should be jammed";
+    const std::int64_t builds = sim.neighborList().buildCount();
+    for (int step = 1; step <= 400; ++step)
+        sim.step(false);
+    ASSERT_GE(sim.neighborList().buildCount(), builds + 3) << "the run should rebuild its list";
+    EXPECT_EQ(sim.particlePressure(), sampled);
+    sim.step(true);
+    EXPECT_NE(sim.particlePressure(), sampled) << "a new sample replaces the last";
+}
+
 } // namespace
