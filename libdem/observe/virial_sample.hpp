@@ -43,7 +43,6 @@ public:
         for (std::size_t i = 0; i < n; ++i)
             entry_of_[i] = static_cast<std::uint32_t>(i);
     }
-    std::size_t size() const { return per_particle_.size(); }
     /// Particle i's sums, in the storage order of the sample step (between beginSample and the
     /// next renumbering, the kernel's).
     void store(std::size_t i, const VirialAccumulator& a) { per_particle_[i] = a; }
