@@ -211,6 +211,8 @@ def targets_section(rows, scaling, effect_rows):
                      f"(target 1.7, aim 1.9); LAMMPS's two ranks: {two['lmp_loop'] / one['lmp_loop']:.2f}; over all "
                      f"{len(ours)} cases: median {median(ours):.2f}, {min(ours):.2f} to {max(ours):.2f} (LAMMPS: median "
                      f"{median(theirs):.2f}, {min(theirs):.2f} to {max(theirs):.2f})")
+        if note := shared_core_note(rows):
+            lines.append(note)
     effects = dict(effect_rows)
     cohesive = next((v for k, v in effects.items() if k.startswith("cohesive")), None)
     dry = effect_rows[0][1] if effect_rows else None
@@ -279,6 +281,18 @@ def atom_count(data_file):
     sys.exit(f"benchmark: {data_file} is not a LAMMPS data file (no 'N atoms' line)")
 
 
+def shared_core_note(rows):
+    """A line for the summary when the VM's probe found the two vCPUs sharing one core's vector
+    units before some case (the machine column well below 2), else None."""
+    lowest = min(r["machine"] for r in rows)
+    if lowest >= 1.5:
+        return None
+    return (f"- the VM gave two threads only {lowest:.2f} times one thread's throughput on its vector probe "
+            "before some cases (\"machine\" column): there its two vCPUs shared one core's vector units (SMT "
+            "siblings, or one core's time split), and no vectorised code gains from a second thread; compare "
+            "the two-thread rows only where the column is near 2")
+
+
 def given_file_page(data_file, n, rows, steps, reps):
     """The side-by-side table for a data file the user gave (--data)."""
     lines = [f"# dem-sim against stock LAMMPS on {os.path.basename(data_file)}", "",
@@ -297,6 +311,8 @@ def given_file_page(data_file, n, rows, steps, reps):
         lines.append(f"- rate {rate:g}: two threads over one {by[(0.0, 2)]['ours_loop'] / by[(0.0, 1)]['ours_loop']:.2f} "
                      f"(LAMMPS's two ranks {by[(0.0, 2)]['lmp_loop'] / by[(0.0, 1)]['lmp_loop']:.2f}); cohesive over dry "
                      f"{by[(1e-3, 1)]['ours_loop'] / by[(0.0, 1)]['ours_loop']:.2f}")
+    if note := shared_core_note(rows):
+        lines.append(note)
     return "\n".join(lines) + "\n"
 
 
