@@ -197,6 +197,18 @@ def main():
     check(r.returncode != 0 and "notes.txt" in r.stderr and digest("notes.txt") == before,
           "benchmark --data never overwrites its --out=PAGE either")
 
+    # A page flags the cases where the VM's vector probe found the two vCPUs sharing one core.
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bench",
+                                    "performance"))
+    import benchmark
+    rows = [dict(rate=1e-4, a=a, threads=t, lmp_loop=1e7 * t, ours_loop=5e7 * (1.2 if t == 2 else 1.0),
+                 lmp_wall=1.0, ours_wall=1.0, machine=1.0) for a in (0.0, 1e-3) for t in (1, 2)]
+    page = benchmark.given_file_page("own.data", 8192, rows, 2000, 5)
+    check("shared one core" in page and "1.00 times" in page,
+          "a benchmark page flags a case where two threads shared one core's vector units")
+    page = benchmark.given_file_page("own.data", 8192, [dict(r, machine=1.95) for r in rows], 2000, 5)
+    check("shared one core" not in page, "a benchmark page does not flag two whole cores")
+
     # The machine probe: an unknown option is refused in one line that names it (its --memory
     # ladder itself is timing, which the benchmark page reports and no test asserts).
     probe = os.path.join(build, "bench", "dem-bench-machine")
