@@ -48,8 +48,8 @@ bool NeighborList::advance(const DisplacementSpread& spread, const LeesEdwardsBo
     return false;
 }
 
-void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
-                               std::vector<CandidateRow>& rows) {
+std::size_t NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
+                                      std::vector<CandidateRow>& rows) {
     const std::size_t n = p.size();
     const double range = listRange();
     if (!(range < 0.5 * box.lx() && range < 0.5 * box.ly())) {
@@ -98,6 +98,7 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
             rows[k] = CandidateRow(pools[row_pool[k]].data() + row_first[k], row_length[k]);
     };
 
+    std::size_t touching_pairs = 0; // entries with gap < 0, each pair counted from both sides
     order_.resize(n);
     if (ncx < 3 || ncy < 3) {
         // Too few cells for a 3x3 stencil without double counting: all pairs, storage order.
@@ -117,9 +118,11 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
             row_pool[k] = 0;
             row_first[k] = start;
             row_length[k] = static_cast<std::uint32_t>(pool.size() - start);
+            for (std::size_t c = start; c < pool.size(); ++c)
+                touching_pairs += pool[c].gap < 0.0;
         }
         rowsFromPools();
-        return;
+        return touching_pairs;
     }
 
     const double wx = box.lx() / ncx;
@@ -175,7 +178,7 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
         // Every particle of the stencil is written as a candidate and kept when it lies within
         // its pair's listing distance: no branch to mispredict (about a third are kept).
         std::vector<Candidate> stencil(64);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(+ : touching_pairs)
         for (std::size_t k = 0; k < n; ++k) {
             const std::uint32_t i = order_[k];
             std::size_t kept = 0;
@@ -214,11 +217,13 @@ void NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& box,
             for (std::size_t c = 0; c < kept; ++c)
                 touching += stencil[c].gap < 0.0;
             contacts[k] = touching;
+            touching_pairs += touching;
         }
         pools[t].swap(pool); // the rows point into its storage, which the swap keeps
     }
     rowsFromPools();
     sortWindowsByLoad(rows);
+    return touching_pairs;
 }
 
 const std::vector<std::uint32_t>& NeighborList::hilbertRanks(int ncx, int ncy) {
@@ -316,7 +321,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
         }
     }
 
-    collectRows(p, box, rows_);
+    const std::size_t touching = collectRows(p, box, rows_);
     const std::size_t blocks = (n + kLanes - 1) / kLanes;
     const std::size_t padded = blocks * kLanes;
     position_.resize(n);
@@ -349,8 +354,7 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
         resizeForOverwrite(history_.sx, total);
         resizeForOverwrite(history_.sy, total);
     }
-    std::size_t touching = 0;
-#pragma omp parallel for schedule(static) reduction(+ : touching)
+#pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < blocks; ++b) {
         const std::size_t first = block_start_[b], entries = std::size_t{block_slots_[b]} * kLanes;
         std::fill_n(slot_gap_.begin() + static_cast<long>(first / kLanes), block_slots_[b],
@@ -376,7 +380,6 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
             for (std::size_t s = 0; s < len; ++s) {
                 double& gap = slot_gap_[block_start_[b] / kLanes + s];
                 gap = std::min(gap, rows_[k][s].gap);
-                touching += rows_[k][s].gap < 0.0;
             }
             if (!carry || k >= n) continue;
             const std::uint32_t i = order_[k];

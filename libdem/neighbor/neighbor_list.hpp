@@ -183,8 +183,10 @@ private:
     };
     /// One particle's candidates, closest first, in a pool of the build scratch.
     using CandidateRow = std::span<Candidate>;
-    void collectRows(const Particles& p, const LeesEdwardsBox& box,
-                     std::vector<CandidateRow>& rows);
+    /// Returns the number of row entries that touch (gap < 0): each contact counted from both
+    /// sides.
+    std::size_t collectRows(const Particles& p, const LeesEdwardsBox& box,
+                            std::vector<CandidateRow>& rows);
     /// The cells of an ncx x ncy grid ranked along a Hilbert curve (cached for the grid).
     const std::vector<std::uint32_t>& hilbertRanks(int ncx, int ncy);
     /// Within windows of kernel positions, order particles by contact count (see collectRows).
