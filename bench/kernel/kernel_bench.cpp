@@ -12,7 +12,8 @@
 // repetitions: beyond the caches the line can exceed a whole step (N = 65536: 16 to 18 ns against
 // 15 to 17), so judge large systems by the time-step lines. A third line times the kernel's loads
 // and stores alone, without its arithmetic (loadsAlone): how much of the cost of a large system is
-// moving its data.
+// moving its data. A fourth line times the force evaluation tile by tile, each tile evaluated 4
+// times in a row (the best case of temporal blocking: the data of a tile in cache).
 #include "libdem/contact/pair_kernel.hpp"
 #include "libdem/io/lammps_data.hpp"
 #include "libdem/sim/simulation.hpp"
@@ -148,6 +149,35 @@ int main(int argc, char** argv) try {
         std::printf(
             "the kernel's loads and stores alone: %.2f ns per particle (best of 5 rounds)\n",
             loads * 1e9 / n);
+    }
+
+    {
+        // The best case of temporal blocking (several steps over one part of the box while its
+        // data are in cache): the force evaluation over tiles of kReuseTileBlocks blocks, each
+        // tile evaluated kReuseEvaluations times in a row before the next, per evaluation. Only
+        // the springs change between the evaluations of a tile (the positions are frozen), so
+        // each does the same work; the first pays for bringing the tile's data in, the others
+        // find them in cache. What it saves against the force evaluation above bounds what any
+        // such scheme could win, before paying for its own bookkeeping.
+        constexpr std::size_t kReuseTileBlocks = 32;
+        constexpr int kReuseEvaluations = 4;
+        dem::TangentialHistory kept = list.history();
+        ff.prepare(records, list);
+        const std::size_t blocks = list.blockCount();
+        double best_reuse = 1e30;
+        for (int round = 0; round < 5; ++round) {
+            const auto t0 = std::chrono::steady_clock::now();
+            for (std::size_t b0 = 0; b0 < blocks; b0 += kReuseTileBlocks)
+                for (int r = 0; r < kReuseEvaluations; ++r)
+                    ff.computeBlocks(records, p, sim.box(), list, nullptr, true, b0,
+                                     std::min(blocks, b0 + kReuseTileBlocks), list.approach());
+            best_reuse = std::min(best_reuse, seconds(t0) / kReuseEvaluations);
+            list.history() = kept;
+        }
+        std::printf("tiles of %zu particles evaluated %d times in a row: %.2f ns per particle "
+                    "per evaluation (best of 5 rounds)\n",
+                    kReuseTileBlocks * dem::simd::kLanes, kReuseEvaluations,
+                    best_reuse * 1e9 / static_cast<double>(p.size()));
     }
 
     // Steps one call at a time (as a caller that looks at every step) and in runs (as dem-sim

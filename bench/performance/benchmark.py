@@ -99,14 +99,16 @@ def marginal_cost(sim, data, rate, steps, reps, work, peer_steps=0):
 
 
 def kernel_and_loads(build, data_file, n, quick):
-    """dem-bench-kernel on a fixed state: ns per particle of the force evaluation, and of its loads
-    and stores alone (the same traversal without the arithmetic)."""
+    """dem-bench-kernel on a fixed state: ns per particle of the force evaluation, of its loads and
+    stores alone (the same traversal without the arithmetic), and of the evaluation tile by tile with
+    each tile evaluated 4 times in a row (the best case of temporal blocking)."""
     reps = 10 if quick else max(10, int(2e7 / n))
     out, _ = run([os.path.join(build, "bench", "dem-bench-kernel"), data_file, "100", str(reps)],
                  env=dict(os.environ, OMP_NUM_THREADS="1"))
     force = float(re.search(r"force evaluation: ([0-9.]+) ns", out).group(1))
     loads = float(re.search(r"loads and stores alone: ([0-9.]+) ns", out).group(1))
-    return force, loads
+    reuse = float(re.search(r"evaluated 4 times in a row: ([0-9.]+) ns", out).group(1))
+    return force, loads, reuse
 
 
 def machine_probe(build, options=()):
@@ -228,7 +230,9 @@ def targets_section(rows, scaling, effect_rows):
                      f"same relaxed files from {scaling[0]['peer_ns']:.0f} to {scaling[-1]['peer_ns']:.0f} ns; the force "
                      f"evaluation's loads and stores alone grow from {scaling[0]['loads_ns']:.1f} to "
                      f"{scaling[-1]['loads_ns']:.1f} ns while the whole evaluation grows from "
-                     f"{scaling[0]['kernel_ns']:.1f} to {scaling[-1]['kernel_ns']:.1f} ns")
+                     f"{scaling[0]['kernel_ns']:.1f} to {scaling[-1]['kernel_ns']:.1f} ns, and with each tile "
+                     f"evaluated 4 times in a row (the best case of temporal blocking) from "
+                     f"{scaling[0]['reuse_ns']:.1f} to {scaling[-1]['reuse_ns']:.1f} ns")
     return "\n".join(lines) + "\n"
 
 
@@ -496,16 +500,17 @@ def main():
             tile(sheared_base[src], sheared, k, sheared_rate)
         s_sheared = 100 if args.quick else max(1000, int(2e8 / size / 10))
         sheared_loop, sheared_builds, _ = marginal_cost(sim, sheared, sheared_rate, s_sheared, reps, work)
-        kernel_ns, loads_ns = kernel_and_loads(build, path, size, args.quick)
+        kernel_ns, loads_ns, reuse_ns = kernel_and_loads(build, path, size, args.quick)
         scaling.append(dict(N=size, steps=s, ns=1e9 * loop / (size * s), bytes=1024 * rss / size,
                             sheared_steps=s_sheared, sheared_ns=1e9 * sheared_loop / (size * s_sheared),
                             builds_per_1000=1000.0 * sheared_builds / (2 * s_sheared),
-                            kernel_ns=kernel_ns, loads_ns=loads_ns, peer_steps=s_peer,
+                            kernel_ns=kernel_ns, loads_ns=loads_ns, reuse_ns=reuse_ns, peer_steps=s_peer,
                             peer_ns=1e9 * peer_loop / (size * s_peer)))
         r = scaling[-1]
         print(f"N {size}: {r['ns']:.1f} ns per particle-step (LAMMPS {r['peer_ns']:.1f}), sheared {r['sheared_ns']:.1f} ns "
               f"({r['builds_per_1000']:.2f} list builds per 1000 steps), {r['bytes']:.0f} bytes per particle; "
-              f"force evaluation {kernel_ns:.1f} ns, its loads and stores alone {loads_ns:.1f} ns", flush=True)
+              f"force evaluation {kernel_ns:.1f} ns, its loads and stores alone {loads_ns:.1f} ns, "
+              f"each tile 4 times in a row {reuse_ns:.1f} ns", flush=True)
 
     memory = machine_probe(build, ["--memory"])
     machine = f"{os.cpu_count()} cores, " + next(
@@ -570,16 +575,22 @@ is the whole command. These machines are noisy: compare within a row.
                 "*Kernel*: `dem-bench-kernel` on the relaxed state, the force evaluation alone, and its loads and\n"
                 "stores alone: the same traversal, prefetches, transposed record loads, spring loads and stores\n"
                 "and force stores, without the arithmetic. Where the second grows with N, the data's way from\n"
-                "memory is what grows, not the work. *LAMMPS*: stock LAMMPS on one rank, the relaxed files, the same\n"
+                "memory is what grows, not the work. *Tile 4 times*: the force evaluation tile by tile (512 particles,\n"
+                "consecutive in kernel order), each tile evaluated 4 times in a row, per evaluation: the best case of\n"
+                "temporal blocking (several steps over one part of the box while its data are in cache), before\n"
+                "any bookkeeping such a scheme needs (docs/architecture.md, \"What large systems wait for\").\n"
+                "*LAMMPS*: stock LAMMPS on one rank, the relaxed files, the same\n"
                 "marginal cost, interleaved with dem-sim's runs in each repetition.\n\n"
                 "| N | relaxed: steps s | ns per particle-step | LAMMPS: ns per particle-step | LAMMPS over dem-sim | "
                 "sheared: steps s | ns per particle-step | "
                 "list builds per 1000 steps | peak memory per particle [bytes] | kernel: force evaluation [ns] | "
-                "kernel: its loads and stores alone [ns] |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "kernel: its loads and stores alone [ns] | kernel: each tile 4 times in a row [ns] |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for s in scaling:
             f.write(f"| {s['N']} | {s['steps']} | {s['ns']:.1f} | {s['peer_ns']:.1f} | {s['peer_ns'] / s['ns']:.2f} | "
                     f"{s['sheared_steps']} | {s['sheared_ns']:.1f} | "
-                    f"{s['builds_per_1000']:.2f} | {s['bytes']:.0f} | {s['kernel_ns']:.1f} | {s['loads_ns']:.1f} |\n")
+                    f"{s['builds_per_1000']:.2f} | {s['bytes']:.0f} | {s['kernel_ns']:.1f} | {s['loads_ns']:.1f} | "
+                    f"{s['reuse_ns']:.1f} |\n")
         ladder = sorted(((float(k[len("dependent_load_ns_"):-2]), v) for k, v in memory.items()
                          if k.startswith("dependent_load_ns_")))
         f.write("\nWhat this machine's memory gave one thread just after (`dem-bench-machine --memory`): a load that\n"
