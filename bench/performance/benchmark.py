@@ -578,7 +578,7 @@ is the whole command. These machines are noisy: compare within a row.
                 "memory is what grows, not the work. *Tile 4 times*: the force evaluation tile by tile (512 particles,\n"
                 "consecutive in kernel order), each tile evaluated 4 times in a row, per evaluation: the best case of\n"
                 "temporal blocking (several steps over one part of the box while its data are in cache), before\n"
-                "any bookkeeping such a scheme needs (docs/architecture.md, \"What large systems wait for\").\n"
+                "any bookkeeping such a scheme needs (docs/architecture.md, \"Temporal blocking, measured\").\n"
                 "*LAMMPS*: stock LAMMPS on one rank, the relaxed files, the same\n"
                 "marginal cost, interleaved with dem-sim's runs in each repetition.\n\n"
                 "| N | relaxed: steps s | ns per particle-step | LAMMPS: ns per particle-step | LAMMPS over dem-sim | "
