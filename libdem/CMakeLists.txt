@@ -2,6 +2,7 @@ add_library(dem
   contact/force_field.cpp
   integrate/velocity_verlet.cpp
   neighbor/neighbor_list.cpp
+  neighbor/reach_refresh.cpp
   observe/observables.cpp
   prepare/preparation.cpp
   sim/simulation.cpp

@@ -9,6 +9,7 @@
 // factor), so momentum is conserved to the last bit. Each particle sums its own force in its row
 // order and writes no one else's: no scatter, no atomics, and bitwise independence of the thread
 // count.
+#include "libdem/box/lane_separation.hpp"
 #include "libdem/box/lees_edwards_box.hpp"
 #include "libdem/contact/contact_law.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
@@ -110,8 +111,7 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
     const std::uint32_t* __restrict order = list.kernelOrder().data();
     double* __restrict hist_x = Friction::hasHistory ? list.history().sx.data() : nullptr;
     double* __restrict hist_y = Friction::hasHistory ? list.history().sy.data() : nullptr;
-    const double lx = box.lx(), ly = box.ly(), half_lx = 0.5 * lx, half_ly = 0.5 * ly;
-    const double offset = box.imageOffset(), image_speed = box.shearRate() * ly;
+    const LaneSeparation images(box);
 
     for (std::size_t b = block_begin; b < block_end; ++b) {
         std::uint32_t own[W];
@@ -132,25 +132,10 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
         for (std::uint32_t s = 0; s < slots; ++s) {
             const std::size_t e = first + std::size_t{s} * W;
             const simd::RecordLanes J = simd::loadTransposed(rec, nbr + e);
-            // LeesEdwardsBox::separation, lane by lane.
             VecD dy = I.y - J.y;
             VecD dx = I.x - J.x;
-            // Only the blocks along the boundaries have pairs across them: elsewhere the branches
-            // are predicted and the images cost nothing.
-            const Mask up = dy > half_ly;
-            const Mask down = dy < -half_ly;
-            const bool crosses_y = simd::any(up | down);
             [[maybe_unused]] VecD image_vx{};
-            if (crosses_y) {
-                dy = select(up, dy - ly, select(down, dy + ly, dy));
-                if constexpr (Sheared) {
-                    dx = select(up, dx - offset, select(down, dx + offset, dx));
-                    image_vx = select(up, simd::broadcast(image_speed),
-                                      zeroUnless(down, simd::broadcast(-image_speed)));
-                }
-            }
-            const Mask right = dx > half_lx, left = dx < -half_lx; // at most one fold
-            if (simd::any(right | left)) dx = select(right, dx - lx, select(left, dx + lx, dx));
+            const bool crosses_y = images.apply<Sheared>(dx, dy, image_vx);
 
             const VecD rsq = dx * dx + dy * dy;
             const VecD radsum = I.radius + J.radius;

@@ -29,19 +29,22 @@ KickFactors kickFactors(const Particles& p, double dt) {
 }
 
 DriftOutcome DriftOutcome::merged(const DriftOutcome& other) const {
-    return {finite && other.finite, spread.merged(other.spread)};
+    return {finite && other.finite, spread.merged(other.spread),
+            reach_spread.merged(other.reach_spread)};
 }
 
 DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
                         const KickFactors& k, const LeesEdwardsBox& box,
-                        const DisplacementReferences& refs, bool pending_half_kick,
+                        const DisplacementReferences& refs,
+                        const DisplacementReferences& reach_refs, bool pending_half_kick,
                         std::size_t begin, std::size_t end) {
     using simd::Reg;
     using simd::RegMask;
     constexpr int W = 8; // one register of particles
     const std::size_t full = begin + (end - begin) / W * W;
     const double dt = k.dt;
-    const double e = box.strain() - refs.strain_at_build; // strain since the list's build
+    const double e = box.strain() - refs.reference_strain; // strain since the list's build
+    const double e_reach = box.strain() - reach_refs.reference_strain; // since the reach refresh
     const double xlo = box.xlo(), xhi = box.xlo() + box.lx();
     const double ylo = box.ylo(), yhi = box.ylo() + box.ly();
     const double* __restrict fx = forces.fx.data();
@@ -51,6 +54,8 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
     const double* __restrict ks = k.spin.data();
     const double* ref_x = refs.sheared_x; // moved below by refs.shift
     const double* ref_y = refs.y;
+    const double* reach_ref_x = reach_refs.sheared_x; // likewise
+    const double* reach_ref_y = reach_refs.y;
     constexpr double kLargest = std::numeric_limits<double>::max();
     constexpr double kInf = std::numeric_limits<double>::infinity();
     enum Field { X, Y, OMEGA, VY, VX, RADIUS, MASS, RADIUS_OMEGA }; // ParticleRecord's order
@@ -62,6 +67,7 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
     RegMask non_finite{}, outside{};
     Reg lo_x = Reg{} + kInf, hi_x = Reg{} - kInf;
     Reg lo_y = lo_x, hi_y = hi_x;
+    Reg reach_lo_x = lo_x, reach_hi_x = hi_x, reach_lo_y = lo_x, reach_hi_y = hi_x;
     for (std::size_t i = begin; i < full; i += W) {
         Reg f[8];
         simd::loadFields(records + i, f);
@@ -89,14 +95,23 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
         hi_x = dux > hi_x ? dux : hi_x;
         lo_y = duy < lo_y ? duy : lo_y;
         hi_y = duy > hi_y ? duy : hi_y;
+        const Reg reach_dux =
+            shearedDisplacementX(f[X], f[Y], simd::loadReg(reach_ref_x + i), e_reach);
+        const Reg reach_duy = f[Y] - simd::loadReg(reach_ref_y + i);
+        reach_lo_x = reach_dux < reach_lo_x ? reach_dux : reach_lo_x;
+        reach_hi_x = reach_dux > reach_hi_x ? reach_dux : reach_hi_x;
+        reach_lo_y = reach_duy < reach_lo_y ? reach_duy : reach_lo_y;
+        reach_hi_y = reach_duy > reach_hi_y ? reach_duy : reach_hi_y;
     }
     bool any_non_finite = false, any_outside = false;
-    DisplacementSpread spread;
+    DisplacementSpread spread, reach_spread;
     for (int l = 0; l < W; ++l) {
         any_non_finite = any_non_finite || non_finite[l] != 0;
         any_outside = any_outside || outside[l] != 0;
         spread.include(lo_x[l], lo_y[l]);
         spread.include(hi_x[l], hi_y[l]);
+        reach_spread.include(reach_lo_x[l], reach_lo_y[l]);
+        reach_spread.include(reach_hi_x[l], reach_hi_y[l]);
     }
     for (std::size_t i = full; i < end; ++i) { // the last partial register, one by one
         simd::ParticleRecord& r = records[i];
@@ -115,6 +130,8 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
             any_non_finite || !(std::fabs(r.x + r.y + r.vx + r.vy + r.omega) <= kLargest);
         any_outside = any_outside || r.x < xlo || r.x >= xhi || r.y < ylo || r.y >= yhi;
         spread.include(shearedDisplacementX(r.x, r.y, ref_x[i], e), r.y - ref_y[i]);
+        reach_spread.include(shearedDisplacementX(r.x, r.y, reach_ref_x[i], e_reach),
+                             r.y - reach_ref_y[i]);
     }
     if (any_outside && !any_non_finite) {
         for (std::size_t i = begin; i < end; ++i) {
@@ -122,21 +139,23 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
             if (r.x >= xlo && r.x < xhi && r.y >= ylo && r.y < yhi) continue;
             const LeesEdwardsBox::Shift s = box.wrap(r.x, r.y, r.vx);
             refs.shift(i, s.dx, s.dy, e);
+            reach_refs.shift(i, s.dx, s.dy, e_reach);
         }
     }
-    return {!any_non_finite, spread};
+    return {!any_non_finite, spread, reach_spread};
 }
 
 DriftOutcome kickDriftWrap(simd::ParticleRecord* records, const Particles& forces,
                            const KickFactors& k, const LeesEdwardsBox& box,
-                           const DisplacementReferences& refs, bool pending_half_kick) {
+                           const DisplacementReferences& refs,
+                           const DisplacementReferences& reach_refs, bool pending_half_kick) {
     DriftOutcome all;
 #pragma omp parallel
     {
         const parallel::Range mine = parallel::blockParticles(forces.size(), omp_get_thread_num(),
                                                               omp_get_num_threads(), simd::kLanes);
-        const DriftOutcome part =
-            driftRange(records, forces, k, box, refs, pending_half_kick, mine.begin, mine.end);
+        const DriftOutcome part = driftRange(records, forces, k, box, refs, reach_refs,
+                                             pending_half_kick, mine.begin, mine.end);
 #pragma omp critical
         all = all.merged(part);
     }

@@ -42,9 +42,16 @@ bool NeighborList::needsRebuildAfter(const DisplacementSpread& spread,
     return builds_ == 0 || !(approachBound(spread, box) <= skin_);
 }
 
-bool NeighborList::advance(const DisplacementSpread& spread, const LeesEdwardsBox& box) {
+double NeighborList::reachBound(const DisplacementSpread& reach_spread, const LeesEdwardsBox& box,
+                                double reference_strain) const {
+    const double e = std::abs(box.strain() - reference_strain);
+    return e * (listRange() + skin_) + (1.0 + e) * reach_spread.diameter();
+}
+
+bool NeighborList::advance(const DisplacementSpread& spread, const DisplacementSpread& reach_spread,
+                           const LeesEdwardsBox& box) {
     if (needsRebuildAfter(spread, box)) return true;
-    approach_ = std::max(approach_, approachBound(spread, box));
+    approach_ = std::max(approach_, reachBound(reach_spread, box, reach_strain_));
     return false;
 }
 
@@ -411,6 +418,9 @@ void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
     ref_x_ = p.x;
     ref_y_ = p.y;
     sheared_ref_x_ = p.x;
+    reach_ref_x_ = p.x;
+    reach_ref_y_ = p.y;
+    reach_strain_ = build_strain_;
     ++builds_;
 }
 
@@ -419,7 +429,8 @@ std::vector<std::uint32_t> NeighborList::renumberToKernelOrder() {
     std::vector<std::uint32_t> old_of(order_.begin(), order_.begin() + static_cast<long>(n));
     std::vector<double>& scratch = scratch_.renumbered;
     scratch.resize(n);
-    for (std::vector<double>* v : {&ref_x_, &ref_y_, &sheared_ref_x_, &build_x_, &build_y_}) {
+    for (std::vector<double>* v :
+         {&ref_x_, &ref_y_, &sheared_ref_x_, &build_x_, &build_y_, &reach_ref_x_, &reach_ref_y_}) {
         for (std::size_t k = 0; k < n; ++k)
             scratch[k] = (*v)[old_of[k]];
         v->swap(scratch);
@@ -462,6 +473,8 @@ void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
     ref_x_ = record.ref_x;
     ref_y_ = record.ref_y;
     sheared_ref_x_ = record.sheared_ref_x;
+    reach_ref_x_ = sheared_ref_x_; // the reach counts from the build again
+    reach_ref_y_ = ref_y_;
     // How far pairs have closed in since the build is not recorded: assume the most the skin
     // allows (the kernel then visits every slot that may interact; the bits do not change).
     approach_ = skin_;

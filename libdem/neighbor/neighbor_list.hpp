@@ -50,24 +50,47 @@ public:
     /// pass measures on its way).
     bool needsRebuildAfter(const DisplacementSpread& spread, const LeesEdwardsBox& box) const;
     /// needsRebuildAfter, and when the list stays, remember how far pairs may have closed in since
-    /// the build (for reachableSlots).
-    bool advance(const DisplacementSpread& spread, const LeesEdwardsBox& box);
+    /// the last reach refresh (`reach_spread`: the displacements from reachReferences(); for
+    /// reachableSlots).
+    bool advance(const DisplacementSpread& spread, const DisplacementSpread& reach_spread,
+                 const LeesEdwardsBox& box);
     /// How far two particles may have closed in since the build, given the spread of the
     /// sheared-frame displacements: |e| listRange() + (1 + |e|) spread.diameter(), e the strain
     /// since the build.
     double approachBound(const DisplacementSpread& spread, const LeesEdwardsBox& box) const;
-    /// The largest approach bound advance() has remembered since the build.
+    /// The same since a reach refresh at strain `reference_strain`, from the displacements since
+    /// it: listed pairs were at most listRange() + skin apart then (the skin bounds how far they
+    /// moved apart since the build), hence |e| (listRange() + skin) + (1 + |e|) diameter.
+    double reachBound(const DisplacementSpread& reach_spread, const LeesEdwardsBox& box,
+                      double reference_strain) const;
+    /// The largest reach bound since the last reach refresh (or the build): what reachableSlots
+    /// takes.
     double approach() const { return approach_; }
-    /// advance()'s memory, for a team of threads that ran steps on its own copy of it.
-    void recordApproach(double approach) { approach_ = std::max(approach_, approach); }
+    /// The strain of the last reach refresh (or the build).
+    double reachStrain() const { return reach_strain_; }
+    /// advance()'s memory, for a team of threads that ran steps on its own copy of it (and may
+    /// have refreshed the reach, at `reference_strain`, on the way).
+    void recordReach(double approach, double reference_strain) {
+        approach_ = approach;
+        reach_strain_ = reference_strain;
+    }
+    /// The reach refresh of blocks [block_begin, block_end): each slot's gap becomes the smallest
+    /// gap r - l_ij of its lanes now (`records`: the kernel's records of this step, kernel order),
+    /// -infinity where a lane holds a spring, and, for a slot not reachable at `approach` (the
+    /// reach bound of this step), its last gap less `approach`, a lower bound of it now; the
+    /// blocks' particles' reach references become their positions now. Afterwards the reach
+    /// bound counts from this step: call recordReach(0, box.strain()) (a team: for its copy).
+    /// The rows keep their order, so the sums do not change: only which slots are read does.
+    void refreshReach(const simd::ParticleRecord* records, const LeesEdwardsBox& box,
+                      std::size_t block_begin, std::size_t block_end, double approach);
     /// false: reachableSlots is every slot (a reference that must give the same bits).
     void setSkipUnreachableSlots(bool skip) { skip_unreachable_ = skip; }
     /// Leading slots of block b that may hold an interacting pair now: a pair whose separation
-    /// at the build exceeded its interaction range by more than the largest approach since
-    /// cannot interact (the minimum-image distance changes by at most the sum of the two
-    /// displacements and the offset change). The block's later slots are skipped unread: they
-    /// hold no interaction and no spring, so skipping them changes no bit.
-    /// `approach`: approach() (or a team's copy of it).
+    /// at the build (or the last reach refresh) exceeded its interaction range by more than the
+    /// largest approach since cannot interact (the minimum-image distance changes by at most the
+    /// sum of the two displacements and the offset change). The block's later slots are skipped
+    /// unread: they hold no interaction and no spring, so skipping them changes no bit. `approach`:
+    /// approach() (or a team's copy of it).
     [[gnu::always_inline]] std::uint32_t reachableSlots(std::size_t b, double approach) const {
         if (!skip_unreachable_) return block_slots_[b];
         const double reach = approach + 1e-9 * (1.0 + skin_); // far above rounding
@@ -80,6 +103,10 @@ public:
     /// Displacement references by storage index, for that pass to read and move with wraps.
     DisplacementReferences references() {
         return {sheared_ref_x_.data(), ref_y_.data(), ref_x_.data(), build_strain_};
+    }
+    /// The reach references (positions at the last reach refresh, or the build), likewise.
+    DisplacementReferences reachReferences() {
+        return {reach_ref_x_.data(), reach_ref_y_.data(), nullptr, reach_strain_};
     }
 
     /// Rebuild from the current positions; histories of pairs present in both lists are kept.
@@ -202,8 +229,12 @@ private:
     std::vector<std::uint32_t> slot_neighbor_;
     std::vector<Span> block_span_; ///< per block, see blockNeighborSpan
     std::vector<double> length_;
-    std::vector<double> slot_gap_; ///< per block and slot: smallest gap of its lanes at the build
-    double approach_ = 0.0;        ///< largest approach bound since the build
+    /// Per block and slot: smallest gap of its lanes at the build, or a lower bound of it at the
+    /// last reach refresh (refreshReach).
+    std::vector<double> slot_gap_;
+    double approach_ = 0.0;     ///< largest reach bound since the last reach refresh (or the build)
+    double reach_strain_ = 0.0; ///< the box's strain at it
+    std::vector<double> reach_ref_x_, reach_ref_y_; ///< see reachReferences
     bool skip_unreachable_ = true;
     std::size_t entry_count_ = 0;
     std::vector<CandidateRow> rows_; ///< build scratch: each particle's row, in scratch_'s pools

@@ -27,17 +27,22 @@ template <class T>
     return (x - e * y) - ref_x;
 }
 
-/// Where the skin criterion measures each particle's displacement from (by storage index).
+/// Where each particle's displacement is measured from (by storage index): the positions at a
+/// reference step (the list's build for the skin criterion, its last reach refresh for the slots
+/// the kernel reads), moved with every periodic wrap since. The bound above holds for either, with
+/// e the strain since that step.
 struct DisplacementReferences {
-    double* sheared_x = nullptr; ///< U_x at the build plus A(-e) of every wrap shift since (d0)
-    double* y = nullptr;         ///< y at the build plus every wrap shift since (d0)
-    double* raw_x = nullptr;     ///< x at the build plus every wrap shift since (d0; for files)
-    double strain_at_build = 0.0;
-    /// Moves particle i's references with its periodic wrap (dx, dy) at strain e since the build.
+    double* sheared_x = nullptr; ///< U_x at the reference plus A(-e) of every wrap shift since (d0)
+    double* y = nullptr;         ///< y at the reference plus every wrap shift since (d0)
+    double* raw_x = nullptr;     ///< x at the reference plus every wrap shift since (d0; for
+                                 ///< files; null where not kept)
+    double reference_strain = 0.0; ///< the box's strain at the reference step
+    /// Moves particle i's references with its periodic wrap (dx, dy) at strain e since the
+    /// reference.
     void shift(std::size_t i, double dx, double dy, double e) const {
         sheared_x[i] += dx - e * dy;
         y[i] += dy;
-        raw_x[i] += dx;
+        if (raw_x) raw_x[i] += dx;
     }
 };
 

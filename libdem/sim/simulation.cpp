@@ -281,8 +281,9 @@ void Simulation::step(bool sample) {
     absorbChanges();
     stateChanged();
     box_.setStep(box_.step() + 1);
-    const DriftOutcome drift = kickDriftWrap(records_.data(), particles_, kick_factors_, box_,
-                                             list_.references(), half_kick_pending_);
+    const DriftOutcome drift =
+        kickDriftWrap(records_.data(), particles_, kick_factors_, box_, list_.references(),
+                      list_.reachReferences(), half_kick_pending_);
     half_kick_pending_ = false;
     soa_current_ = false;
     finishStep(drift, sample);
@@ -293,7 +294,7 @@ void Simulation::finishStep(const DriftOutcome& drift, bool sample) {
         syncParticles();
         checkFinite();
     }
-    if (list_.advance(drift.spread, box_)) rebuildList();
+    if (list_.advance(drift.spread, drift.reach_spread, box_)) rebuildList();
     evaluate(sample, true);
     if (sample) {
         syncParticles();
@@ -340,7 +341,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         balance_.steps = 0;
     }
     TeamSteps run;
-    double team_approach = list_.approach();
+    double team_approach = list_.approach(), team_reach_strain = list_.reachStrain();
     LeesEdwardsBox team_box = box_;
     std::vector<double> team_shares;
 #pragma omp parallel num_threads(capacity)
@@ -367,9 +368,11 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         // The single's end waits for all: records_ has its final size.
         if (team > 1) halo_.redirect(t, list_);
         simd::ParticleRecord* records = records_.data();
-        LeesEdwardsBox box = box_; // every thread advances its own copy alike
-        double approach = list_.approach();
-        const DisplacementReferences references = list_.references(); // each its own range
+        LeesEdwardsBox box = box_;          // every thread advances its own copy alike
+        double approach = list_.approach(); // the reach bound since the last reach refresh
+        const DisplacementReferences references = list_.references();      // each its own range
+        DisplacementReferences reach_references = list_.reachReferences(); // likewise
+        std::int64_t since_refresh = 0;
         bool pending_half_kick = half_kick_pending_;
         std::int64_t done = 0;
         bool interrupted = false;
@@ -382,8 +385,9 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             const unsigned parity = static_cast<unsigned>(done & 1);
             const auto drift_start = std::chrono::steady_clock::now();
             box.setStep(box.step() + 1);
-            own.drift[parity] = driftRange(records, particles_, kick_factors_, box, references,
-                                           pending_half_kick, mine.begin, mine.end);
+            own.drift[parity] =
+                driftRange(records, particles_, kick_factors_, box, references, reach_references,
+                           pending_half_kick, mine.begin, mine.end);
             pending_half_kick = true;
             if (team > 1) halo_.pack(t, records, team, parity);
             const auto drift_end = std::chrono::steady_clock::now();
@@ -399,11 +403,21 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
                 interrupted = true;
                 break;
             }
-            approach = std::max(approach, list_.approachBound(all.spread, box));
+            approach = std::max(approach, list_.reachBound(all.reach_spread, box,
+                                                           reach_references.reference_strain));
             const auto kernel_start = std::chrono::steady_clock::now();
             if (team > 1) halo_.unpack(t, records, parity);
             force_field_.computeBlocks(records_, particles_, box, list_, nullptr, true,
                                        my_blocks.begin, my_blocks.end, approach);
+            // The slots each block reads grow with the approach since the gaps were measured:
+            // measure them again now and then (the same decision on every thread, each for its
+            // own blocks; which slots are read changes no bit).
+            if (++since_refresh >= kReachRefreshMinSteps && approach >= kReachRefreshApproach) {
+                list_.refreshReach(records, box, my_blocks.begin, my_blocks.end, approach);
+                reach_references.reference_strain = box.strain();
+                approach = 0.0;
+                since_refresh = 0;
+            }
             if (drag > 0.0)
                 for (std::size_t i = mine.begin; i < mine.end; ++i) {
                     particles_.fx[i] -= drag * records[i].vx; // as evaluate()
@@ -435,6 +449,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
             balance_.steps = since_balance;
             team_box = box;
             team_approach = approach;
+            team_reach_strain = reach_references.reference_strain;
             run.completed = done;
             run.interrupted = interrupted;
             run.drift = all;
@@ -443,7 +458,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     }
     records_.resize(positions);
     box_ = team_box;
-    list_.recordApproach(team_approach);
+    list_.recordReach(team_approach, team_reach_strain);
     learned_shares_ = team_shares;
     if (run.completed > 0 || run.interrupted) {
         soa_current_ = false;

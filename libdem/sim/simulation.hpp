@@ -119,6 +119,12 @@ private:
     std::vector<double> fixedOrLearnedShares(int team) const;
     /// Steps between two looks at the threads' speeds.
     static constexpr std::int64_t kBalanceSteps = 16;
+    /// Reach refresh (NeighborList::refreshReach) inside a team run: once the reach bound has
+    /// grown to kReachRefreshApproach (d0), and at least kReachRefreshMinSteps apart. Measured
+    /// (one thread, N = 8192, interleaved): 4 to 7 % faster from a relaxed state at rate 1e-4, 2
+    /// to 4 % sheared; within that from 0.002 to 0.02.
+    static constexpr double kReachRefreshApproach = 0.01;
+    static constexpr std::int64_t kReachRefreshMinSteps = 8;
     /// Before using particles_: take over what a caller changed through particles().
     void absorbChanges();
     /// After changing particles_: particles() must be refreshed.

@@ -6,6 +6,8 @@
 #include "libdem/sim/simulation.hpp"
 #include "libdem/state/particles.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -82,5 +84,19 @@ inline dem::Particles denseLattice(int side, double& box_length) {
 inline bool closeRel(double a, double b, double rel, double abs_floor = 0.0) {
     return std::fabs(a - b) <= rel * std::fmax(std::fabs(a), std::fabs(b)) + abs_floor;
 }
+
+/// OpenMP's thread count for a scope (restored at its end).
+class ThreadCount {
+public:
+    explicit ThreadCount(int threads) : saved_(omp_get_max_threads()) {
+        omp_set_num_threads(threads);
+    }
+    ~ThreadCount() { omp_set_num_threads(saved_); }
+    ThreadCount(const ThreadCount&) = delete;
+    ThreadCount& operator=(const ThreadCount&) = delete;
+
+private:
+    int saved_;
+};
 
 } // namespace demtest

@@ -4,6 +4,7 @@
 #include "dem_test_support.hpp"
 
 #include "libdem/box/lees_edwards_box.hpp"
+#include "libdem/contact/force_field.hpp"
 #include "libdem/integrate/velocity_verlet.hpp"
 #include "libdem/neighbor/hilbert_curve.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
@@ -341,8 +342,9 @@ struct FreeFlight {
     dem::DriftOutcome step(dem::LeesEdwardsBox& box, int step, dem::NeighborList& list,
                            dem::Particles& p, int& y_wraps) {
         box.setStep(step);
-        const dem::DriftOutcome drift = dem::driftRange(records.data(), no_forces, kicks, box,
-                                                        list.references(), false, 0, p.size());
+        const dem::DriftOutcome drift =
+            dem::driftRange(records.data(), no_forces, kicks, box, list.references(),
+                            list.reachReferences(), false, 0, p.size());
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (std::abs(records[i].y - p.y[i]) > 0.5 * box.ly()) ++y_wraps;
             p.x[i] = records[i].x;
@@ -352,13 +354,12 @@ struct FreeFlight {
     }
 };
 
-// Guards the skin criterion in motion: the drift pass moves disks with a shear flow plus
-// non-affine motion through many wraps across every boundary, the list is rebuilt only when
-// advance() asks, and at every step every pair within its interaction range is in the list, in a
-// slot the kernel reads (interactingRow), by brute force. The list lives as long as the
-// non-affine motion allows: on raw displacements the top and bottom rows, 2 rate Ly/2 apart,
-// and the image slide would force a rebuild about every 16 steps here.
-TEST(UnitNeighborList, NoInteractingPairIsMissedWhileAShearFlowCarriesDisksThroughWraps) {
+/// Disks in a shear flow plus non-affine motion, carried through many wraps across every boundary
+/// by the drift pass; the list is rebuilt only when advance() asks, and its reach refreshed every
+/// `refresh_every` steps (0: never). At every step every pair within its interaction range must
+/// be in the list, in a slot the kernel reads (interactingRow), by brute force. Returns the list
+/// builds and the reach refreshes.
+std::pair<int, int> followShearFlowThroughWraps(int refresh_every) {
     const BoxSpec b{23.7, 19.3, -1.3, 2.1};
     const double rate = 0.05, dt = 0.01;
     dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
@@ -374,12 +375,13 @@ TEST(UnitNeighborList, NoInteractingPairIsMissedWhileAShearFlowCarriesDisksThrou
     dem::NeighborList list(kMaxRange, kSkin, false);
     list.build(p, box);
     const double interaction = list.listRange() - kSkin;
-    int builds = 1, y_wraps = 0, checked_pairs = 0;
+    int builds = 1, refreshes = 0, y_wraps = 0, checked_pairs = 0;
     const int steps = 3000;
+    std::vector<dem::simd::ParticleRecord> kernel_records;
     for (int step = 1; step <= steps; ++step) {
         const dem::DriftOutcome drift = flight.step(box, step, list, p, y_wraps);
-        ASSERT_TRUE(drift.finite);
-        if (list.advance(drift.spread, box)) {
+        EXPECT_TRUE(drift.finite);
+        if (list.advance(drift.spread, drift.reach_spread, box)) {
             list.build(p, box);
             ++builds;
         }
@@ -388,17 +390,45 @@ TEST(UnitNeighborList, NoInteractingPairIsMissedWhileAShearFlowCarriesDisksThrou
             bool found = false;
             for (std::uint32_t s = 0; s < row.count && !found; ++s)
                 found = list.neighbor(row.entry(s)) == j;
-            ASSERT_TRUE(found) << "step " << step << ": pair (" << i << ", " << j
-                               << ") interacts but is not where the kernel reads";
+            if (!found) {
+                ADD_FAILURE() << "step " << step << ": pair (" << i << ", " << j
+                              << ") interacts but is not where the kernel reads";
+                return {builds, refreshes};
+            }
             ++checked_pairs;
+        }
+        if (refresh_every > 0 && step % refresh_every == 0) {
+            // The list is not renumbered here: the refresh maps kernel positions to storage.
+            dem::gatherRecords(p, list, kernel_records);
+            list.refreshReach(kernel_records.data(), box, 0, list.blockCount(), list.approach());
+            list.recordReach(0.0, box.strain());
+            ++refreshes;
         }
     }
     EXPECT_GT(y_wraps, 40);
     EXPECT_GT(checked_pairs, 100 * steps);
+    return {builds, refreshes};
+}
+
+// Guards the skin criterion in motion (followShearFlowThroughWraps). The list lives as long as
+// the non-affine motion allows: on raw displacements the top and bottom rows, 2 rate Ly/2 apart,
+// and the image slide would force a rebuild about every 16 steps here.
+TEST(UnitNeighborList, NoInteractingPairIsMissedWhileAShearFlowCarriesDisksThroughWraps) {
+    const auto [builds, refreshes] = followShearFlowThroughWraps(0);
+    const int steps = 3000;
     // The non-affine spread (vx noise 0.02 wide, vy 0.16) and the strain term allow about 120
     // steps per list; raw displacements about 16.
     EXPECT_LT(builds, steps / 60) << "builds";
     EXPECT_GT(builds, steps / 300) << "builds";
+}
+
+// Guards the reach refresh (NeighborList::refreshReach): with the slot gaps measured again every
+// 7 steps and the reach counted from there (through wraps, and with list builds in between),
+// still no interacting pair lies outside the slots the kernel reads.
+TEST(UnitNeighborList, NoInteractingPairIsMissedWhenTheReachIsRefreshed) {
+    const auto [builds, refreshes] = followShearFlowThroughWraps(7);
+    EXPECT_GT(builds, 10);
+    EXPECT_GT(refreshes, 400);
 }
 
 // Guards the references' shift at a wrap (dx - e dy in the sheared frame): disks carried by the
@@ -422,7 +452,7 @@ TEST(UnitNeighborList, AFlowThatFollowsTheShearKeepsTheShearedFrameDisplacements
     for (int step = 1; step <= steps; ++step) {
         const dem::DriftOutcome drift = flight.step(box, step, list, p, y_wraps);
         ASSERT_LT(drift.spread.diameter(), 1e-9) << "step " << step;
-        if (list.advance(drift.spread, box)) {
+        if (list.advance(drift.spread, drift.reach_spread, box)) {
             list.build(p, box);
             ++builds;
         }
