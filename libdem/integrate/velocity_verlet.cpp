@@ -12,6 +12,28 @@ namespace dem {
 namespace {
 // LAMMPS fix nve/sphere "disc": inertia factor 1/2 in I = factor m r^2.
 constexpr double kDiscInertiaFactor = 0.5;
+
+/// DisplacementSpread lane by lane over a register of particles, reduced at the end (min and max
+/// are exact, so the result does not depend on the lanes' order).
+struct SpreadLanes {
+    simd::Reg lo_x = simd::Reg{} + std::numeric_limits<double>::infinity(), hi_x = -lo_x;
+    simd::Reg lo_y = lo_x, hi_y = hi_x;
+
+    void include(simd::Reg dux, simd::Reg duy) {
+        lo_x = dux < lo_x ? dux : lo_x;
+        hi_x = dux > hi_x ? dux : hi_x;
+        lo_y = duy < lo_y ? duy : lo_y;
+        hi_y = duy > hi_y ? duy : hi_y;
+    }
+    DisplacementSpread reduced() const {
+        DisplacementSpread spread;
+        for (int l = 0; l < 8; ++l) {
+            spread.include(lo_x[l], lo_y[l]);
+            spread.include(hi_x[l], hi_y[l]);
+        }
+        return spread;
+    }
+};
 } // namespace
 
 KickFactors kickFactors(const Particles& p, double dt) {
@@ -57,7 +79,6 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
     const double* reach_ref_x = reach_refs.sheared_x; // likewise
     const double* reach_ref_y = reach_refs.y;
     constexpr double kLargest = std::numeric_limits<double>::max();
-    constexpr double kInf = std::numeric_limits<double>::infinity();
     enum Field { X, Y, OMEGA, VY, VX, RADIUS, MASS, RADIUS_OMEGA }; // ParticleRecord's order
 
     // Branch-free, a register of particles at a time (records in, transposed to fields, and back);
@@ -65,9 +86,7 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
     // The few that left the cell are wrapped after. Every combination (or, min, max) of the lanes
     // is order-independent.
     RegMask non_finite{}, outside{};
-    Reg lo_x = Reg{} + kInf, hi_x = Reg{} - kInf;
-    Reg lo_y = lo_x, hi_y = hi_x;
-    Reg reach_lo_x = lo_x, reach_hi_x = hi_x, reach_lo_y = lo_x, reach_hi_y = hi_x;
+    SpreadLanes build_lanes, reach_lanes;
     for (std::size_t i = begin; i < full; i += W) {
         Reg f[8];
         simd::loadFields(records + i, f);
@@ -89,30 +108,18 @@ DriftOutcome driftRange(simd::ParticleRecord* records, const Particles& forces,
         const Reg sum = f[X] + f[Y] + f[VX] + f[VY] + f[OMEGA];
         non_finite |= ~(simd::abs(sum) <= kLargest);
         outside |= (f[X] < xlo) | (f[X] >= xhi) | (f[Y] < ylo) | (f[Y] >= yhi);
-        const Reg dux = shearedDisplacementX(f[X], f[Y], simd::loadReg(ref_x + i), e);
-        const Reg duy = f[Y] - simd::loadReg(ref_y + i);
-        lo_x = dux < lo_x ? dux : lo_x;
-        hi_x = dux > hi_x ? dux : hi_x;
-        lo_y = duy < lo_y ? duy : lo_y;
-        hi_y = duy > hi_y ? duy : hi_y;
-        const Reg reach_dux =
-            shearedDisplacementX(f[X], f[Y], simd::loadReg(reach_ref_x + i), e_reach);
-        const Reg reach_duy = f[Y] - simd::loadReg(reach_ref_y + i);
-        reach_lo_x = reach_dux < reach_lo_x ? reach_dux : reach_lo_x;
-        reach_hi_x = reach_dux > reach_hi_x ? reach_dux : reach_hi_x;
-        reach_lo_y = reach_duy < reach_lo_y ? reach_duy : reach_lo_y;
-        reach_hi_y = reach_duy > reach_hi_y ? reach_duy : reach_hi_y;
+        build_lanes.include(shearedDisplacementX(f[X], f[Y], simd::loadReg(ref_x + i), e),
+                            f[Y] - simd::loadReg(ref_y + i));
+        reach_lanes.include(
+            shearedDisplacementX(f[X], f[Y], simd::loadReg(reach_ref_x + i), e_reach),
+            f[Y] - simd::loadReg(reach_ref_y + i));
     }
     bool any_non_finite = false, any_outside = false;
-    DisplacementSpread spread, reach_spread;
     for (int l = 0; l < W; ++l) {
         any_non_finite = any_non_finite || non_finite[l] != 0;
         any_outside = any_outside || outside[l] != 0;
-        spread.include(lo_x[l], lo_y[l]);
-        spread.include(hi_x[l], hi_y[l]);
-        reach_spread.include(reach_lo_x[l], reach_lo_y[l]);
-        reach_spread.include(reach_hi_x[l], reach_hi_y[l]);
     }
+    DisplacementSpread spread = build_lanes.reduced(), reach_spread = reach_lanes.reduced();
     for (std::size_t i = full; i < end; ++i) { // the last partial register, one by one
         simd::ParticleRecord& r = records[i];
         if (pending_half_kick) {
