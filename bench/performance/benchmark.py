@@ -159,11 +159,11 @@ along a Hilbert curve, renumbered at every build) and visited in blocks of 16, h
 AVX-512 registers so that two independent halves of the long pair-law chain run side by side; the
 blocks walk their neighbour rows together. Rows are stored slot-major and sorted by separation
 beyond the interaction range, blocks are balanced by their number of contacts, a slot where no
-lane touches is skipped and slots that cannot have closed in since the build are not read; every
-particle sums its own forces (no scatter, bitwise the same for any thread count, split or storage
-order). Neighbour records are transposed in registers; the Lees-Edwards image needs one fold
-(offset centred into [-Lx/2, Lx/2)). The Coulomb cap is first tested on squares, so the square
-root and division run only for a register with a lane near the cap; the attraction is one
+lane touches is skipped and slots that cannot have closed in since the build (or since their gaps
+were last measured again, once that bound had grown by 0.01 d0) are not read; every particle
+sums its own forces (no scatter, bitwise the same for any thread count, split or storage order).
+Neighbour records are transposed in registers; the Lees-Edwards image needs one fold (offset
+centred into [-Lx/2, Lx/2)). The Coulomb cap is first tested on squares, so the square root and division run only for a register with a lane near the cap; the attraction is one
 branch-free expression, kn max(d - r, r - l_c). The kernel is bound by the throughput of the
 vector pipes (about 140 operations per register of 8 pairs, LAMMPS's arithmetic without FMA; the
 square root and two divisions per pair take about a quarter of it). The rest of a step is one pass:
