@@ -153,32 +153,32 @@ def tile(src, dst, k, rate=0.0):
 
 
 WHERE_THE_TIME_GOES = """
-Where the time goes: the pair kernel is about 80 % of a step, the one pass over the particles
-about 10 %, list builds the rest. Particles are stored in the neighbour list's cell order (cells
-along a Hilbert curve, renumbered at every build) and visited in blocks of 16, held as two
-AVX-512 registers so that two independent halves of the long pair-law chain run side by side; the
-blocks walk their neighbour rows together. Rows are stored slot-major and sorted by separation
-beyond the interaction range, blocks are balanced by their number of contacts, a slot where no
-lane touches is skipped and slots that cannot have closed in since the build (or since their gaps
-were last measured again, once that bound had grown by 0.01 d0) are not read; every particle
-sums its own forces (no scatter, bitwise the same for any thread count, split or storage order).
-Neighbour records are transposed in registers; the Lees-Edwards image needs one fold (offset
-centred into [-Lx/2, Lx/2)). The Coulomb cap is first tested on squares, so the square root and division run only for a register with a lane near the cap; the attraction is one
-branch-free expression, kn max(d - r, r - l_c). The kernel is bound by the throughput of the
-vector pipes (about 140 operations per register of 8 pairs, LAMMPS's arithmetic without FMA; the
-square root and two divisions per pair take about a quarter of it). The rest of a step is one pass:
-the previous step's second half-kick (left pending when no sample is due), the first half-kick,
-drift, displacement check, wrap and the kernel's records. Between samples and list builds the
-steps run inside one parallel region (Simulation::advance) with one one-line barrier per step;
-each thread keeps its own particles, the records along the seams that another thread's blocks
-read cross through a halo (packed by their owner after its drift, copied by the reader beyond the
-kernel positions), and the split follows the threads' measured speeds. In systems beyond the
-caches (from 98304 particles) each block asks the memory for the list entries and springs of the
-block 4 ahead and for the neighbours' records of the block 2 ahead; what remains at large N is the
-step's memory traffic, about 600 bytes per particle-step, and more in a sheared steady state, whose
-list reads more slots as a list ages (docs/architecture.md). The list lives as long as the
-non-affine motion allows (its skin criterion works in the frame that shears with the box), so a
-tall box rebuilds no more often than a small one.
+Where the time goes: the pair kernel is about 80 % of a step, the one pass over the particles about
+10 %, list builds the rest. Particles are stored in the neighbour list's cell order (cells along a
+Hilbert curve, renumbered at every build) and visited in blocks of 16, held as two AVX-512 registers
+so that two independent halves of the long pair-law chain run side by side; the blocks walk their
+neighbour rows together. Rows are stored slot-major and sorted by separation beyond the interaction
+range, blocks are balanced by their number of contacts, a slot where no lane touches is skipped and
+slots that cannot have closed in since the build (or since their gaps were last measured again, once
+that bound had grown by 0.01 d0) are not read; every particle sums its own forces (no scatter,
+bitwise the same for any thread count, split or storage order). Neighbour records are transposed in
+registers; the Lees-Edwards image needs one fold (offset centred into [-Lx/2, Lx/2)). The Coulomb
+cap is first tested on squares, so the square root and division run only for a register with a lane
+near the cap; the attraction is one branch-free expression, kn max(d - r, r - l_c). The kernel is
+bound by the throughput of the vector pipes (about 140 operations per register of 8 pairs, LAMMPS's
+arithmetic without FMA; the square root and two divisions per pair take about a quarter of it). The
+rest of a step is one pass: the previous step's second half-kick (left pending when no sample is
+due), the first half-kick, drift, displacement check, wrap and the kernel's records. Between samples
+and list builds the steps run inside one parallel region (Simulation::advance) with one one-line
+barrier per step; each thread keeps its own particles, the records along the seams that another
+thread's blocks read cross through a halo (packed by their owner after its drift, copied by the
+reader beyond the kernel positions), and the split follows the threads' measured speeds. In systems
+beyond the caches (from 98304 particles) each block asks the memory for the list entries and springs
+of the block 4 ahead and for the neighbours' records of the block 2 ahead; what remains at large N
+is the step's memory traffic, about 600 bytes per particle-step, and more in a sheared steady state,
+whose list reads more slots as a list ages (docs/architecture.md). The list lives as long as the
+non-affine motion allows (its skin criterion works in the frame that shears with the box), so a tall
+box rebuilds no more often than a small one.
 
 Two threads: the kernel needs whole cores. When the VM's two vCPUs are not two whole cores (the
 "machine" column falls towards 1, or the cores are loaded by a neighbour), dem-sim's second
