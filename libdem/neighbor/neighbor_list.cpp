@@ -33,8 +33,7 @@ bool NeighborList::needsRebuild(const Particles& p, const LeesEdwardsBox& box) c
 
 double NeighborList::approachBound(const DisplacementSpread& spread,
                                    const LeesEdwardsBox& box) const {
-    const double e = std::abs(box.strain() - build_strain_);
-    return e * listRange() + (1.0 + e) * spread.diameter();
+    return closingBound(box.strain() - build_strain_, listRange(), spread.diameter());
 }
 
 bool NeighborList::needsRebuildAfter(const DisplacementSpread& spread,
@@ -44,8 +43,8 @@ bool NeighborList::needsRebuildAfter(const DisplacementSpread& spread,
 
 double NeighborList::reachBound(const DisplacementSpread& reach_spread, const LeesEdwardsBox& box,
                                 double reference_strain) const {
-    const double e = std::abs(box.strain() - reference_strain);
-    return e * (listRange() + skin_) + (1.0 + e) * reach_spread.diameter();
+    return closingBound(box.strain() - reference_strain, listRange() + skin_,
+                        reach_spread.diameter());
 }
 
 bool NeighborList::advance(const DisplacementSpread& spread, const DisplacementSpread& reach_spread,

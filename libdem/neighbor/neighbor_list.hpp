@@ -20,6 +20,7 @@
 #include "libdem/state/particles.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -203,6 +204,13 @@ public:
     double skin() const { return skin_; }
 
 private:
+    /// sheared_displacement.hpp's bound on how far two particles closed in since a reference
+    /// step: |e| separation + (1 + |e|) diameter, e the strain since it, `separation` the largest
+    /// separation of a listed pair then, `diameter` that of the displacements' bounding box.
+    static double closingBound(double strain, double separation, double diameter) {
+        const double e = std::abs(strain);
+        return e * separation + (1.0 + e) * diameter;
+    }
     struct Candidate {
         double gap; ///< r - l_ij: separation beyond the pair's interaction range
         std::int64_t id;
