@@ -79,23 +79,31 @@ def list_builds(demsim_out):
     return int(re.search(r"shear: [0-9]+ steps, .*?, ([0-9]+) list builds", demsim_out).group(1))
 
 
-def marginal_cost(sim, data, rate, steps, reps, work, peer_steps=0):
-    """Marginal seconds of `steps` steps, one thread, dry: (t(2 steps) - t(steps)), the best of `reps`
-    interleaved repetitions of each, which leaves out what a run pays once whatever its length (the
-    last frame and checkpoint, first touch of memory); and the list builds of the longer run.
-    `peer_steps` > 0: LAMMPS on one rank runs the same file alike, interleaved in each repetition, and
-    its marginal seconds of `peer_steps` steps come third (else None)."""
-    times, peer, builds = {1: [], 2: []}, {1: [], 2: []}, 0
+def marginal_costs(jobs, reps, work):
+    """Marginal seconds of each job's `steps` steps, one thread, dry: (t(2 steps) - t(steps)), the best
+    of `reps` repetitions of each, which leaves out what a run pays once whatever its length (the last
+    frame and checkpoint, first touch of memory); and the list builds of the longer run. A job is
+    (sim, data, rate, steps, peer_steps): with `peer_steps` > 0, LAMMPS on one rank runs the same file
+    alike and its marginal seconds of `peer_steps` steps come third (else None). The repetitions go
+    round all the jobs in turn, so that a slow phase of a shared machine (a minute or two at a time)
+    costs every job one repetition rather than one job all of them."""
+    times = [{1: [], 2: []} for _ in jobs]
+    peer = [{1: [], 2: []} for _ in jobs]
+    builds = [0 for _ in jobs]
     for _ in range(reps):
-        for f in (1, 2):
-            t, _, text = demsim_output(sim, data, rate, f * steps, 1, 0.0, work)
-            times[f].append(t)
-            if f == 2:
-                builds = list_builds(text)
-            if peer_steps:
-                peer[f].append(lammps(data, rate, f * peer_steps, 1)[0])
-    peer_cost = max(min(peer[2]) - min(peer[1]), 1e-9) if peer_steps else None
-    return max(min(times[2]) - min(times[1]), 1e-9), builds, peer_cost
+        for k, (sim, data, rate, steps, peer_steps) in enumerate(jobs):
+            for f in (1, 2):
+                t, _, text = demsim_output(sim, data, rate, f * steps, 1, 0.0, work)
+                times[k][f].append(t)
+                if f == 2:
+                    builds[k] = list_builds(text)
+                if peer_steps:
+                    peer[k][f].append(lammps(data, rate, f * peer_steps, 1)[0])
+    results = []
+    for k, job in enumerate(jobs):
+        peer_cost = max(min(peer[k][2]) - min(peer[k][1]), 1e-9) if job[4] else None
+        results.append((max(min(times[k][2]) - min(times[k][1]), 1e-9), builds[k], peer_cost))
+    return results
 
 
 def kernel_and_loads(build, data_file, n, quick):
@@ -482,24 +490,32 @@ def main():
     sizes = [(1024, base_small, 1), (8192, data[0.80], 1), (65536, base_small, 8), (524288, data[0.80], 8)]
     if args.quick:
         sizes = sizes[:2]
+    # Every file first, then the timed runs, all sizes in turn in each repetition.
+    files = []
     for size, src, k in sizes:
         path = src if k == 1 else os.path.join(work, f"tiled-{size}.data")
         if k > 1 and not os.path.exists(path):
             tile(src, path, k)
-        s = max(50, int(2e8 / size / 10)) if not args.quick else 100
-        # LAMMPS alike on the same file, a few seconds a run (it takes about 5 times longer a step).
-        s_peer = 40 if args.quick else max(40, int(4e7 / size))
-        loop, _, peer_loop = marginal_cost(sim, path, 1e-4, s, reps, work, s_peer)
-        out_file = os.path.join(work, "bench-run.h5")
-        os.remove(out_file)
-        rss = peak_rss_kib([sim, "--from-lammps", path, "--shear-rate", "1e-4", "--steps", "20", "--checkpoint-wall", "0",
-                            "--out", out_file, "-q"])
         # The sheared state, long enough for list builds: the cost a long run pays per step.
         sheared = sheared_base[src] if k == 1 else os.path.join(work, f"tiled-{size}-sheared.data")
         if k > 1 and not os.path.exists(sheared):
             tile(sheared_base[src], sheared, k, sheared_rate)
+        s = max(50, int(2e8 / size / 10)) if not args.quick else 100
+        # LAMMPS alike on the same file, a few seconds a run (it takes about 5 times longer a step).
+        s_peer = 40 if args.quick else max(40, int(4e7 / size))
         s_sheared = 100 if args.quick else max(1000, int(2e8 / size / 10))
-        sheared_loop, sheared_builds, _ = marginal_cost(sim, sheared, sheared_rate, s_sheared, reps, work)
+        files.append((size, path, sheared, s, s_peer, s_sheared))
+    jobs = [(sim, path, 1e-4, s, s_peer) for _, path, _, s, s_peer, _ in files]
+    jobs += [(sim, sheared, sheared_rate, s_sheared, 0) for _, _, sheared, _, _, s_sheared in files]
+    costs = marginal_costs(jobs, reps, work)
+    for i, (size, path, sheared, s, s_peer, s_sheared) in enumerate(files):
+        loop, _, peer_loop = costs[i]
+        sheared_loop, sheared_builds, _ = costs[len(files) + i]
+        out_file = os.path.join(work, "bench-run.h5")
+        if os.path.exists(out_file):
+            os.remove(out_file)
+        rss = peak_rss_kib([sim, "--from-lammps", path, "--shear-rate", "1e-4", "--steps", "20", "--checkpoint-wall", "0",
+                            "--out", out_file, "-q"])
         kernel_ns, loads_ns, reuse_ns = kernel_and_loads(build, path, size, args.quick)
         scaling.append(dict(N=size, steps=s, ns=1e9 * loop / (size * s), bytes=1024 * rss / size,
                             sheared_steps=s_sheared, sheared_ns=1e9 * sheared_loop / (size * s_sheared),
@@ -580,7 +596,9 @@ is the whole command. These machines are noisy: compare within a row.
                 "temporal blocking (several steps over one part of the box while its data are in cache), before\n"
                 "any bookkeeping such a scheme needs (docs/architecture.md, \"Temporal blocking, measured\").\n"
                 "*LAMMPS*: stock LAMMPS on one rank, the relaxed files, the same\n"
-                "marginal cost, interleaved with dem-sim's runs in each repetition.\n\n"
+                "marginal cost, interleaved with dem-sim's runs in each repetition. Each repetition goes round all\n"
+                f"the sizes, relaxed and sheared, in turn (best of {reps} per entry), so that a slow phase of the\n"
+                "VM costs every row one repetition rather than one row all of them.\n\n"
                 "| N | relaxed: steps s | ns per particle-step | LAMMPS: ns per particle-step | LAMMPS over dem-sim | "
                 "sheared: steps s | ns per particle-step | "
                 "list builds per 1000 steps | peak memory per particle [bytes] | kernel: force evaluation [ns] | "
