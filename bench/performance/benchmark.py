@@ -181,7 +181,7 @@ and list builds the steps run inside one parallel region (Simulation::advance) w
 barrier per step; each thread keeps its own particles, the records along the seams that another
 thread's blocks read cross through a halo (packed by their owner after its drift, copied by the
 reader beyond the kernel positions), and the split follows the threads' measured speeds. In systems
-beyond the caches (from 98304 particles) each block asks the memory for the list entries and springs
+beyond the caches (from 49152 particles) each block asks the memory for the list entries and springs
 of the block 4 ahead and for the neighbours' records of the block 2 ahead; what remains at large N
 is the step's memory traffic, about 600 bytes per particle-step, and more in a sheared steady state,
 whose list reads more slots as a list ages (docs/architecture.md). The list lives as long as the
