@@ -100,8 +100,8 @@ def marginal_costs(jobs, reps, work):
                 if peer_steps:
                     peer[k][f].append(lammps(data, rate, f * peer_steps, 1)[0])
     results = []
-    for k, job in enumerate(jobs):
-        peer_cost = max(min(peer[k][2]) - min(peer[k][1]), 1e-9) if job[4] else None
+    for k, (_, _, _, _, peer_steps) in enumerate(jobs):
+        peer_cost = max(min(peer[k][2]) - min(peer[k][1]), 1e-9) if peer_steps else None
         results.append((max(min(times[k][2]) - min(times[k][1]), 1e-9), builds[k], peer_cost))
     return results
 
