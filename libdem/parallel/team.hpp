@@ -68,18 +68,25 @@ public:
         return {boundary(count, t), boundary(count, t + 1)};
     }
 
+    /// Busy times closer than this (the slowest over the fastest, less one) are balanced.
+    static constexpr double kTolerance = 0.03;
+    /// The thread that was busy longest, when it took more than kTolerance longer than the
+    /// fastest and every thread measured some time; -1 otherwise.
+    static int slowerBeyondTolerance(const std::vector<double>& busy) {
+        if (busy.empty()) return -1;
+        const auto slowest = std::max_element(busy.begin(), busy.end());
+        const double fastest = *std::min_element(busy.begin(), busy.end());
+        if (!(fastest > 0.0) || *slowest <= (1.0 + kTolerance) * fastest) return -1;
+        return static_cast<int>(slowest - busy.begin());
+    }
+
     /// After the threads were busy `busy[u]` seconds on their items of `count`: when the slowest
     /// took more than kTolerance longer than the fastest, move each share halfway towards the
     /// thread's speed (items per second). Returns whether any thread's items changed.
     bool rebalance(const std::vector<double>& busy, std::size_t count) {
-        double slowest = 0.0, fastest = 1e300;
-        for (double b : busy) {
-            slowest = std::max(slowest, b);
-            fastest = std::min(fastest, b);
-        }
         // Too few items to move, nothing measured, or within the tolerance: stay.
-        if (count < 2 * fractions_.size() || !(fastest > 0.0) ||
-            slowest <= (1.0 + kTolerance) * fastest)
+        if (count < 2 * fractions_.size() || busy.size() != fractions_.size() ||
+            slowerBeyondTolerance(busy) < 0)
             return false;
         std::vector<std::size_t> before(fractions_.size() + 1);
         for (std::size_t u = 0; u <= fractions_.size(); ++u)
@@ -104,7 +111,6 @@ public:
     }
 
 private:
-    static constexpr double kTolerance = 0.03;
     std::size_t boundary(std::size_t count, int t) const {
         if (t >= static_cast<int>(fractions_.size())) return count;
         double sum = 0.0;
@@ -123,6 +129,37 @@ private:
             f = sum > 0.0 ? f / sum : 1.0 / static_cast<double>(fractions_.size());
     }
     std::vector<double> fractions_;
+};
+
+/// The threads' busy times over two windows in a row, so that the split moves only for an
+/// imbalance that lasts. On a shared VM about one window of 16 steps in a few dozen catches a blip
+/// (one thread 20 to 40 % slower for a moment), and moving the split halfway towards it left the
+/// threads unbalanced the other way until the next look: at N = 8192 a third of the looks moved
+/// the split, and a split fixed at where it settled ran 3 % faster. Every thread of a team keeps an
+/// identical copy and feeds it identical times.
+class SustainedImbalance {
+public:
+    /// The busy times of the window just ended. Returns them added to those of the window before
+    /// when both found the same thread slower beyond ThreadShares::kTolerance (and forgets both);
+    /// empty otherwise.
+    std::vector<double> confirm(const std::vector<double>& busy) {
+        const int slower = ThreadShares::slowerBeyondTolerance(busy);
+        if (slower < 0 || slower != last_slower_ || last_.size() != busy.size()) {
+            last_slower_ = slower;
+            last_ = slower < 0 ? std::vector<double>{} : busy;
+            return {};
+        }
+        std::vector<double> both = busy;
+        for (std::size_t u = 0; u < both.size(); ++u)
+            both[u] += last_[u];
+        last_slower_ = -1;
+        last_.clear();
+        return both;
+    }
+
+private:
+    int last_slower_ = -1;     ///< the slower thread of the window before, if beyond the tolerance
+    std::vector<double> last_; ///< that window's busy times
 };
 
 /// A barrier for a fixed team, each thread named by its number. Each arrival publishes the

@@ -339,6 +339,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
     if (balance_.busy.size() != static_cast<std::size_t>(capacity)) {
         balance_.busy.assign(static_cast<std::size_t>(capacity), 0.0);
         balance_.steps = 0;
+        balance_.imbalance = {};
     }
     TeamSteps run;
     double team_approach = list_.approach(), team_reach_strain = list_.reachStrain();
@@ -380,7 +381,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         PerThread& own = shared[static_cast<std::size_t>(t)];
         own.busy_seconds = balance_.busy[static_cast<std::size_t>(t)];
         std::int64_t since_balance = balance_.steps;
-        std::vector<double> busy(static_cast<std::size_t>(team)); // the team's, at a balance
+        parallel::SustainedImbalance imbalance = balance_.imbalance; // each its identical copy
+        std::vector<double> busy(static_cast<std::size_t>(team));    // the team's, at a balance
         for (; done < steps; ++done) {
             const unsigned parity = static_cast<unsigned>(done & 1);
             const auto drift_start = std::chrono::steady_clock::now();
@@ -428,7 +430,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - kernel_start)
                     .count();
             // Balance: every kBalanceSteps, all threads read the same busy times and compute the
-            // same new shares. Which thread sums a particle's forces changes no bit.
+            // same new shares, once two windows in a row found the same imbalance. Which thread
+            // sums a particle's forces changes no bit.
             if (team > 1 && settings_.thread_shares.empty() && ++since_balance >= kBalanceSteps) {
                 since_balance = 0;
                 barrier.arriveAndWait(t); // all are done with this step
@@ -437,7 +440,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
                         shared[static_cast<std::size_t>(u)].busy_seconds;
                 barrier.arriveAndWait(t); // all have read before anyone restarts its clock
                 own.busy_seconds = 0.0;
-                if (shares.rebalance(busy, blocks)) {
+                const std::vector<double> lasting = imbalance.confirm(busy);
+                if (!lasting.empty() && shares.rebalance(lasting, blocks)) {
                     ++done;
                     break;
                 }
@@ -447,6 +451,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         balance_.busy[static_cast<std::size_t>(t)] = own.busy_seconds; // its own entry
         if (t == 0) {
             balance_.steps = since_balance;
+            balance_.imbalance = imbalance;
             team_box = box;
             team_approach = approach;
             team_reach_strain = reach_references.reference_strain;

@@ -165,10 +165,12 @@ private:
     parallel::RecordHalo halo_{0};
     /// The threads' shares of the blocks that the last team arrived at (its measured speeds).
     std::vector<double> learned_shares_;
-    /// Steps since the team last compared its threads' speeds, and each thread's busy seconds.
+    /// Steps since the team last compared its threads' speeds, each thread's busy seconds, and
+    /// the last comparison's imbalance, if it was one.
     struct BalanceClock {
         std::int64_t steps = 0;
         std::vector<double> busy;
+        parallel::SustainedImbalance imbalance;
     };
     BalanceClock balance_;
     ParticleVirials virials_;

@@ -204,6 +204,27 @@ TEST(UnitTeamSteps, SharesFollowTheThreadsSpeeds) {
     EXPECT_GE(lopsided.items(100, 1).end - lopsided.items(100, 1).begin, 9u);
 }
 
+// The split moves only for an imbalance that two windows in a row agree on: a blip in one window
+// (a neighbour on the host for a moment) moves nothing.
+TEST(UnitTeamSteps, OnlyALastingImbalanceMovesTheSplit) {
+    dem::parallel::SustainedImbalance imbalance;
+    EXPECT_TRUE(imbalance.confirm({1.0, 1.4}).empty()) << "a first window alone";
+    EXPECT_TRUE(imbalance.confirm({1.0, 1.01}).empty()) << "the blip is gone";
+    EXPECT_TRUE(imbalance.confirm({1.0, 1.4}).empty());
+    EXPECT_TRUE(imbalance.confirm({1.3, 1.0}).empty()) << "the other thread slower: no agreement";
+    const std::vector<double> both = imbalance.confirm({1.2, 1.0});
+    ASSERT_EQ(both.size(), 2u) << "thread 0 slower twice in a row";
+    EXPECT_DOUBLE_EQ(both[0], 2.5);
+    EXPECT_DOUBLE_EQ(both[1], 2.0);
+    EXPECT_TRUE(imbalance.confirm({1.2, 1.0}).empty()) << "a confirmation starts afresh";
+    EXPECT_EQ(imbalance.confirm({1.2, 1.0}).size(), 2u);
+    // Within the tolerance, or a thread that measured nothing: never an imbalance.
+    EXPECT_TRUE(imbalance.confirm({1.0, 1.02}).empty());
+    EXPECT_TRUE(imbalance.confirm({1.0, 1.02}).empty());
+    EXPECT_TRUE(imbalance.confirm({0.0, 1.0}).empty());
+    EXPECT_TRUE(imbalance.confirm({0.0, 1.0}).empty());
+}
+
 // Guards: a non-finite value met inside a run stops it with step()'s diagnosis.
 TEST(UnitTeamSteps, NonFiniteStateStopsTheRunNamingTheParticle) {
     const Scene scene = shearedScene(0.0);
