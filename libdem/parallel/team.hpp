@@ -144,22 +144,22 @@ public:
     /// empty otherwise.
     std::vector<double> confirm(const std::vector<double>& busy) {
         const int slower = ThreadShares::slowerBeyondTolerance(busy);
-        if (slower < 0 || slower != last_slower_ || last_.size() != busy.size()) {
-            last_slower_ = slower;
+        if (slower < 0 || last_.size() != busy.size() ||
+            ThreadShares::slowerBeyondTolerance(last_) != slower) {
             last_ = slower < 0 ? std::vector<double>{} : busy;
             return {};
         }
         std::vector<double> both = busy;
         for (std::size_t u = 0; u < both.size(); ++u)
             both[u] += last_[u];
-        last_slower_ = -1;
         last_.clear();
         return both;
     }
 
 private:
-    int last_slower_ = -1;     ///< the slower thread of the window before, if beyond the tolerance
-    std::vector<double> last_; ///< that window's busy times
+    /// The busy times of the window before, when one thread was slower beyond the tolerance
+    /// there; empty otherwise.
+    std::vector<double> last_;
 };
 
 /// A barrier for a fixed team, each thread named by its number. Each arrival publishes the
