@@ -109,6 +109,8 @@ void createNeighborListSeries(hid_t checkpoints, std::size_t n) {
     h5::Series::create(checkpoints, "list_positions", H5T_NATIVE_DOUBLE, {n, 4}, 1);
     // 1.2: the skin criterion's sheared-frame references.
     h5::Series::create(checkpoints, "list_sheared_reference_x", H5T_NATIVE_DOUBLE, {n}, 1);
+    // 1.3: the list's skin, which large systems adapt (SkinPolicy).
+    h5::Series::create(checkpoints, "list_skin", H5T_NATIVE_DOUBLE, {}, 64);
 }
 
 } // namespace
@@ -332,6 +334,9 @@ void RunFileWriter::openSeries() {
     if (h5::exists(f, cp + "list_sheared_reference_x"))
         checkpoint_series_["list_sheared_reference_x"] =
             h5::Series::open(f, cp + "list_sheared_reference_x", H5T_NATIVE_DOUBLE);
+    // 1.3: likewise (restarts from a 1.2 file's checkpoints take /parameters@skin).
+    if (h5::exists(f, cp + "list_skin"))
+        checkpoint_series_["list_skin"] = h5::Series::open(f, cp + "list_skin", H5T_NATIVE_DOUBLE);
     event_series_["step"] = h5::Series::open(f, "/events/step", H5T_NATIVE_INT64);
     event_series_["time"] = h5::Series::open(f, "/events/time", H5T_NATIVE_DOUBLE);
     for (const char* name : kEventStrings)
@@ -432,6 +437,7 @@ void RunFileWriter::appendNeighborList(const NeighborList::BuildRecord& list) {
             throw h5::H5Error(path_ + ": neighbour-list record without sheared-frame references");
         cs.at("list_sheared_reference_x").append(list.sheared_ref_x.data());
     }
+    if (cs.count("list_skin")) cs.at("list_skin").append(&list.skin);
 }
 
 std::int64_t RunFileWriter::appendCheckpoint(const Simulation& sim, const RunParameters& params) {
@@ -663,6 +669,12 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
                     if (!std::isfinite(v))
                         throw h5::H5Error(where +
                                           " has non-finite sheared-frame references (damaged?)");
+            }
+            if (h5::exists(f, cp + "list_skin")) {
+                r.skin = h5::readDoubleRows(f, cp + "list_skin", k, 1).at(0);
+                if (!(r.skin > 0.0) || !std::isfinite(r.skin))
+                    throw h5::H5Error(where + " has a neighbour-list skin of " +
+                                      std::to_string(r.skin) + " (damaged file?)");
             }
             c.neighbor_list = std::move(r);
         }

@@ -20,7 +20,7 @@
 namespace dem {
 
 inline constexpr int kSchemaMajor = 1;
-inline constexpr int kSchemaMinor = 2;
+inline constexpr int kSchemaMinor = 3;
 inline constexpr const char* kParticleGroup = "/particles/all";
 
 struct RunFileMetadata {

@@ -15,7 +15,8 @@
 namespace dem {
 
 NeighborList::NeighborList(double max_range, double skin, bool keep_history, double range_factor)
-    : max_range_(max_range), skin_(skin), range_factor_(range_factor), keep_history_(keep_history) {
+    : max_range_(max_range), skin_(skin), cell_skin_(skin), range_factor_(range_factor),
+      keep_history_(keep_history) {
     if (!(max_range > 0.0))
         throw std::invalid_argument("neighbour list: interaction range must be > 0");
     if (!(skin >= 0.0)) throw std::invalid_argument("neighbour list: skin must be >= 0");
@@ -64,8 +65,11 @@ std::size_t NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& 
                                     " is smaller than twice the list range " +
                                     std::to_string(range) + " (interaction range + skin)");
     }
-    const int ncx = static_cast<int>(std::floor(box.lx() / range));
-    const int ncy = static_cast<int>(std::floor(box.ly() / range));
+    // Cells sized for the skin the list was made with, whatever this build's: a grid that stays
+    // keeps its Hilbert ranks (cached), and the order of a thinner list's cells.
+    const double cell_range = std::max(range, max_range_ + cell_skin_);
+    const int ncx = static_cast<int>(std::floor(box.lx() / cell_range));
+    const int ncy = static_cast<int>(std::floor(box.ly() / cell_range));
     rows.resize(n);
 
     // Neighbour j of a particle at (xi, yi) of radius radius_i as a candidate, and whether it lies
@@ -290,7 +294,9 @@ void NeighborList::sortWindowsByLoad(std::vector<CandidateRow>& rows) {
     rows.swap(sorted_rows);
 }
 
-void NeighborList::build(const Particles& p, const LeesEdwardsBox& box) {
+void NeighborList::build(const Particles& p, const LeesEdwardsBox& box, double skin) {
+    if (!(skin >= 0.0)) throw std::invalid_argument("neighbour list: skin must be >= 0");
+    skin_ = skin;
     const std::size_t n = p.size();
     // Springs of the old list by storage index, only the non-zero ones (the contacts); the
     // buffers are kept for their capacity.
@@ -442,8 +448,8 @@ std::vector<std::uint32_t> NeighborList::renumberToKernelOrder() {
 }
 
 NeighborList::BuildRecord NeighborList::buildRecord() const {
-    return {build_step_, build_offset_, build_strain_, build_x_,
-            build_y_,    ref_x_,        ref_y_,        sheared_ref_x_};
+    return {build_step_, build_offset_, build_strain_,  build_x_, build_y_,
+            ref_x_,      ref_y_,        sheared_ref_x_, skin_};
 }
 
 void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
@@ -455,10 +461,11 @@ void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
         throw std::invalid_argument("neighbour-list record holds " +
                                     std::to_string(record.x.size()) + " positions for " +
                                     std::to_string(n) + " particles");
+    const double skin = record.skin > 0.0 ? record.skin : skin_;
     if (record.sheared_ref_x.empty()) {
         // The skin criterion's references are unknown: a list built now is exact.
         position_.clear();
-        build(p, box);
+        build(p, box, skin);
         return;
     }
     Particles at_build = p;
@@ -468,7 +475,7 @@ void NeighborList::restore(const Particles& p, const LeesEdwardsBox& box,
     box_at_build.setReference(record.step, record.offset, record.strain);
     box_at_build.setStep(record.step);
     position_.clear(); // no springs to carry: they are imported afterwards
-    build(at_build, box_at_build);
+    build(at_build, box_at_build, skin);
     ref_x_ = record.ref_x;
     ref_y_ = record.ref_y;
     sheared_ref_x_ = record.sheared_ref_x;

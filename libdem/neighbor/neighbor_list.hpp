@@ -111,7 +111,9 @@ public:
     }
 
     /// Rebuild from the current positions; histories of pairs present in both lists are kept.
-    void build(const Particles& p, const LeesEdwardsBox& box);
+    void build(const Particles& p, const LeesEdwardsBox& box) { build(p, box, skin_); }
+    /// The same with another skin, which the new list keeps until its own rebuild (SkinPolicy).
+    void build(const Particles& p, const LeesEdwardsBox& box, double skin);
 
     /// Renumber the caller's storage to the kernel order of the last build: afterwards particle k
     /// of the storage must be the one at kernel position k (kernelOrder() becomes the identity).
@@ -132,6 +134,9 @@ public:
         /// The skin criterion's sheared-frame x references (DisplacementReferences::sheared_x);
         /// empty where unrecorded (a file of schema 1.1): restore() then builds afresh.
         std::vector<double> sheared_ref_x;
+        /// The list's skin; 0 where unrecorded (a file of schema 1.2 or older): restore() then
+        /// keeps the list's present skin.
+        double skin = 0.0;
     };
     BuildRecord buildRecord() const;
     /// Rebuild the list a BuildRecord describes (springs start at zero: import them after); one
@@ -201,7 +206,10 @@ public:
     double pairListRange(double radius_i, double radius_j) const {
         return range_factor_ > 0.0 ? range_factor_ * (radius_i + radius_j) + skin_ : listRange();
     }
+    /// The skin of the present list (it may differ from one build to the next: SkinPolicy).
     double skin() const { return skin_; }
+    /// The step of the present list's build.
+    std::int64_t buildStep() const { return build_step_; }
 
 private:
     /// sheared_displacement.hpp's bound on how far two particles closed in since a reference
@@ -229,6 +237,7 @@ private:
 
     double max_range_;
     double skin_;
+    double cell_skin_; ///< the skin given at construction, which sizes the cells
     double range_factor_;
     bool keep_history_;
     std::vector<std::uint32_t> order_;    ///< kernel position -> storage index (padded)

@@ -100,6 +100,9 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
       list_(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
             force_field_.needsHistory(), force_field_.parameters().rangeFactor()) {
     list_.setSkipUnreachableSlots(settings.skip_unreachable_slots);
+    skin_policy_.largest = settings.skin;
+    skin_policy_.adaptive = particles_.size() >= settings.adaptive_skin_from;
+    skin_policy_.target_lifetime = settings.skin_target_lifetime;
     force_field_.setLargeSystemFrom(settings.large_system_from);
     profile_.bins =
         settings.profile_bins > 0 ? settings.profile_bins : defaultProfileBins(box_.ly());
@@ -117,7 +120,11 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
 
 void Simulation::rebuildList() {
     syncParticles();
-    list_.build(particles_, box_);
+    // The first list takes the largest skin, each later one follows how long the last lived.
+    const double skin = list_.buildCount() == 0
+                            ? skin_policy_.largest
+                            : skin_policy_.next(list_.skin(), box_.step() - list_.buildStep());
+    list_.build(particles_, box_, skin);
     adoptKernelOrder();
 }
 

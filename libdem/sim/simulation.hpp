@@ -6,6 +6,7 @@
 #include "libdem/contact/force_field.hpp"
 #include "libdem/integrate/velocity_verlet.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
+#include "libdem/neighbor/skin_policy.hpp"
 #include "libdem/observe/observables.hpp"
 #include "libdem/observe/virial_sample.hpp"
 #include "libdem/parallel/record_halo.hpp"
@@ -20,7 +21,7 @@
 namespace dem {
 
 struct SimulationSettings {
-    double skin = 0.3;    ///< Verlet skin [d0]
+    double skin = 0.3;    ///< Verlet skin [d0]; the largest, where it adapts (adaptive_skin_from)
     int profile_bins = 0; ///< bins of V_x(y) for the kinetic stress; 0 = about 2 d0 wide
     double drag = 0.0; ///< extra viscous force -drag * v (preparation only, as LAMMPS fix viscous)
     /// Guard: a sampled overlap (d_ij - r) / d_ij above this stops the run (0: no limit).
@@ -31,6 +32,10 @@ struct SimulationSettings {
     /// Kernel positions from which the pair kernel runs its large-system variant (prefetches,
     /// eta_n from the masses; no bit changes: ForceField::kLargeSystemPositions).
     std::size_t large_system_from = ForceField::kLargeSystemPositions;
+    /// Systems of this many particles and more take each list's skin from how long the last one
+    /// lived (SkinPolicy; a function of the trajectory, recorded in checkpoints).
+    std::size_t adaptive_skin_from = SkinPolicy::kAdaptiveFrom;
+    std::int64_t skin_target_lifetime = SkinPolicy::kTargetLifetime; ///< steps (tests shorten it)
     /// Fixed shares of the particles, one per OpenMP thread (a check that the split changes no
     /// bit); empty, the shares follow the threads' measured speeds.
     std::vector<double> thread_shares;
@@ -146,6 +151,7 @@ private:
     ForceField force_field_;
     SimulationSettings settings_;
     NeighborList list_;
+    SkinPolicy skin_policy_;
     KickFactors kick_factors_;
     /// The pair kernel's copy of the particles, index for index. Between samples the drift pass
     /// advances the records alone, and they hold the dynamic state (x, y, vx, vy, omega):

@@ -6,9 +6,11 @@
 #                      neighbour-list record)
 #   run-schema-1.2.h5: dem2d 0.1.0 with the sheared-frame skin criterion, schema 1.2 (checkpoints
 #                      hold its references)
+#   run-schema-1.3.h5: dem2d 0.1.0 with the skin that adapts in large systems, schema 1.3
+#                      (checkpoints hold each list's skin; 32 disks, so every skin is 0.3)
 set -euo pipefail
 B=${1:?usage: make-frozen-sample.sh BUILD_DIR}
-out=run-schema-1.2.h5
+out=run-schema-1.3.h5
 "$B/tools/dem-sim" --N 32 --phi 0.8 --attraction 1e-3 --shear-rate 1e-2 --steps 100 --relax-ke 1e-4 \
   --sample-interval 25 --frame-interval 50 --checkpoint-interval 50 --out "$out" -q
 "$B/tools/dem-sim" --restart "$out" --steps 150 -q

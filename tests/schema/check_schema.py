@@ -9,7 +9,7 @@ from the first run, without USER), then walks each produced file with h5py and c
   (b) every entry listed in the spec is in the file (respecting the Presence column),
   (c) kinds, HDF5 types and shapes match the spec (T, N, K, M and E resolved from the file; T, K,
       M and E dimensions must be extendible, all others fixed),
-  (d) /h5md@version is [1, 1] and /h5md/modules/dem2d@version is [1, 2],
+  (d) /h5md@version is [1, 1] and /h5md/modules/dem2d@version is [1, 3],
   (e) the conventions the spec states (ascending ids, z = 0, triclinic edges rows, wrapped
       Lees-Edwards offset, hard-linked step/time of the frame elements, identical step/time across
       observables, time = step * dt, frame and sample schedule, /parameters@N and @phi, author,
@@ -47,7 +47,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_SPEC = os.path.normpath(os.path.join(HERE, "..", "..", "schemas", "run-file.md"))
 
 H5MD_VERSION = [1, 1]
-SCHEMA_VERSION = [1, 2]
+SCHEMA_VERSION = [1, 3]
 LEES_EDWARDS_VERSION = [1, 0]
 
 KINDS = {"group", "dataset", "attribute"}

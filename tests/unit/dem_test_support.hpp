@@ -10,7 +10,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace demtest {
@@ -83,6 +85,38 @@ inline dem::Particles denseLattice(int side, double& box_length) {
 /// |a - b| <= rel * max(|a|, |b|), with an absolute floor for values that should be zero.
 inline bool closeRel(double a, double b, double rel, double abs_floor = 0.0) {
     return std::fabs(a - b) <= rel * std::fmax(std::fabs(a), std::fabs(b)) + abs_floor;
+}
+
+inline bool sameBits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+/// The first field in which two states differ, or "" when every bit agrees.
+inline std::string firstDifference(const dem::Particles& a, const dem::Particles& b) {
+    if (a.size() != b.size()) return "sizes";
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::string who = " of particle " + std::to_string(i);
+        if (!sameBits(a.x[i], b.x[i])) return "x" + who;
+        if (!sameBits(a.y[i], b.y[i])) return "y" + who;
+        if (!sameBits(a.vx[i], b.vx[i])) return "vx" + who;
+        if (!sameBits(a.vy[i], b.vy[i])) return "vy" + who;
+        if (!sameBits(a.omega[i], b.omega[i])) return "omega" + who;
+        if (!sameBits(a.fx[i], b.fx[i])) return "fx" + who;
+        if (!sameBits(a.fy[i], b.fy[i])) return "fy" + who;
+        if (!sameBits(a.torque[i], b.torque[i])) return "torque" + who;
+    }
+    return "";
+}
+
+inline std::string firstSpringDifference(const std::vector<dem::ContactRecord>& a,
+                                         const std::vector<dem::ContactRecord>& b) {
+    if (a.size() != b.size())
+        return "spring counts " + std::to_string(a.size()) + " and " + std::to_string(b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (a[k].id_i != b[k].id_i || a[k].id_j != b[k].id_j || !sameBits(a[k].sx, b[k].sx) ||
+            !sameBits(a[k].sy, b[k].sy))
+            return "spring " + std::to_string(k);
+    return "";
 }
 
 /// OpenMP's thread count for a scope (restored at its end).

@@ -147,8 +147,27 @@ TEST(UnitFrozenSample, ReadsSchema12ShearedFrameReferencesAndContinues) {
         if (k == 0) {
             EXPECT_EQ(spread.diameter(), 0.0) << "references at the build";
         }
+        EXPECT_EQ(r.skin, 0.0) << "a 1.2 file records no skin: restores keep /parameters@skin";
     }
     EXPECT_LT(continuationError(file, 2, 3, true), 1e-12);
+}
+
+const std::string kSample13 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.3.h5";
+
+// Guards: the 1.3 sample reads, with the skin of every checkpoint's list (a system of 32 disks:
+// the scene's skin, 0.3); its checkpoints restore their lists and continue.
+TEST(UnitFrozenSample, ReadsSchema13ListSkinsAndContinues) {
+    dem::RunFileReader file(kSample13);
+    EXPECT_EQ(file.version().major, 1);
+    EXPECT_EQ(file.version().minor, 3);
+    ASSERT_EQ(file.checkpointSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
+    for (std::size_t k = 0; k < file.checkpointSteps().size(); ++k) {
+        const dem::Checkpoint c = file.checkpoint(k);
+        ASSERT_TRUE(c.neighbor_list.has_value()) << "checkpoint " << k;
+        EXPECT_EQ(c.neighbor_list->skin, 0.3) << "checkpoint " << k;
+        EXPECT_EQ(c.neighbor_list->skin, c.parameters.skin) << "checkpoint " << k;
+    }
+    EXPECT_LT(continuationError(file, 1, 3, true), 1e-12);
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include "libdem/integrate/velocity_verlet.hpp"
 #include "libdem/neighbor/hilbert_curve.hpp"
 #include "libdem/neighbor/neighbor_list.hpp"
+#include "libdem/neighbor/skin_policy.hpp"
 #include "libdem/state/particles.hpp"
 
 #include <gtest/gtest.h>
@@ -356,10 +357,11 @@ struct FreeFlight {
 
 /// Disks in a shear flow plus non-affine motion, carried through many wraps across every boundary
 /// by the drift pass; the list is rebuilt only when advance() asks, and its reach refreshed every
-/// `refresh_every` steps (0: never). At every step every pair within its interaction range must
-/// be in the list, in a slot the kernel reads (interactingRow), by brute force. Returns the list
-/// builds and the reach refreshes.
-std::pair<int, int> followShearFlowThroughWraps(int refresh_every) {
+/// `refresh_every` steps (0: never), each new list's skin chosen by `skins` (none: kSkin). At every
+/// step every pair within its interaction range must be in the list, in a slot the kernel reads
+/// (interactingRow), by brute force. Returns the list builds and the reach refreshes.
+std::pair<int, int> followShearFlowThroughWraps(int refresh_every,
+                                                const dem::SkinPolicy* skins = nullptr) {
     const BoxSpec b{23.7, 19.3, -1.3, 2.1};
     const double rate = 0.05, dt = 0.01;
     dem::LeesEdwardsBox box(b.lx, b.ly, rate, dt);
@@ -382,7 +384,7 @@ std::pair<int, int> followShearFlowThroughWraps(int refresh_every) {
         const dem::DriftOutcome drift = flight.step(box, step, list, p, y_wraps);
         EXPECT_TRUE(drift.finite);
         if (list.advance(drift.spread, drift.reach_spread, box)) {
-            list.build(p, box);
+            list.build(p, box, skins ? skins->next(list.skin(), step - list.buildStep()) : kSkin);
             ++builds;
         }
         for (const auto& [i, j] : pairsWithin(box, p, interaction)) {
@@ -428,6 +430,20 @@ TEST(UnitNeighborList, NoInteractingPairIsMissedWhileAShearFlowCarriesDisksThrou
 TEST(UnitNeighborList, NoInteractingPairIsMissedWhenTheReachIsRefreshed) {
     const auto [builds, refreshes] = followShearFlowThroughWraps(7);
     EXPECT_GT(builds, 10);
+    EXPECT_GT(refreshes, 400);
+}
+
+// Guards lists whose skin changes from one build to the next (SkinPolicy, here adapting to a
+// short target lifetime, so that every list is thinner than the cells, which keep the first
+// skin's size), with the reach refreshed between: no interacting pair is missed.
+TEST(UnitNeighborList, NoInteractingPairIsMissedWhenEachListHasAnotherSkin) {
+    dem::SkinPolicy skins;
+    skins.largest = kSkin;
+    skins.adaptive = true;
+    skins.target_lifetime = 15;
+    const auto [builds, refreshes] = followShearFlowThroughWraps(7, &skins);
+    // Lists of kSkin live about 120 steps here; the thinnest skin (a sixth of it) about 20.
+    EXPECT_GT(builds, 3000 / 40) << "the skins should have thinned";
     EXPECT_GT(refreshes, 400);
 }
 

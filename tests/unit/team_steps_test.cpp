@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -32,38 +31,6 @@ dem::Particles movingRandomState(int n, double phi, std::uint64_t seed, double& 
         p.omega[i] = u(rng);
     }
     return p;
-}
-
-bool sameBits(double a, double b) {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
-/// The first field in which two states differ, or "" when every bit agrees.
-std::string firstDifference(const dem::Particles& a, const dem::Particles& b) {
-    if (a.size() != b.size()) return "sizes";
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        const std::string who = " of particle " + std::to_string(i);
-        if (!sameBits(a.x[i], b.x[i])) return "x" + who;
-        if (!sameBits(a.y[i], b.y[i])) return "y" + who;
-        if (!sameBits(a.vx[i], b.vx[i])) return "vx" + who;
-        if (!sameBits(a.vy[i], b.vy[i])) return "vy" + who;
-        if (!sameBits(a.omega[i], b.omega[i])) return "omega" + who;
-        if (!sameBits(a.fx[i], b.fx[i])) return "fx" + who;
-        if (!sameBits(a.fy[i], b.fy[i])) return "fy" + who;
-        if (!sameBits(a.torque[i], b.torque[i])) return "torque" + who;
-    }
-    return "";
-}
-
-std::string firstSpringDifference(const std::vector<dem::ContactRecord>& a,
-                                  const std::vector<dem::ContactRecord>& b) {
-    if (a.size() != b.size())
-        return "spring counts " + std::to_string(a.size()) + " and " + std::to_string(b.size());
-    for (std::size_t k = 0; k < a.size(); ++k)
-        if (a[k].id_i != b[k].id_i || a[k].id_j != b[k].id_j || !sameBits(a[k].sx, b[k].sx) ||
-            !sameBits(a[k].sy, b[k].sy))
-            return "spring " + std::to_string(k);
-    return "";
 }
 
 struct Scene {
@@ -108,9 +75,10 @@ void expectAdvanceMatchesSteps(const Scene& scene, int threads) {
             advanced.step(true);
             EXPECT_EQ(stepped.observables().total.xy, advanced.observables().total.xy);
         }
-        ASSERT_EQ(firstDifference(stepped.particles(), advanced.particles()), "")
+        ASSERT_EQ(demtest::firstDifference(stepped.particles(), advanced.particles()), "")
             << "after run " << k << " on " << threads << " thread(s)";
-        ASSERT_EQ(firstSpringDifference(stepped.exportHistory(), advanced.exportHistory()), "")
+        ASSERT_EQ(demtest::firstSpringDifference(stepped.exportHistory(), advanced.exportHistory()),
+                  "")
             << "after run " << k << " on " << threads << " thread(s)";
     }
     EXPECT_EQ(stepped.box().offset(), advanced.box().offset());
@@ -168,8 +136,8 @@ TEST(UnitTeamSteps, AdvanceGivesTheSameBitsForAnySplitBetweenThreads) {
     two.setup(false);
     two.advance(300);
     omp_set_num_threads(saved);
-    EXPECT_EQ(firstDifference(one.particles(), two.particles()), "");
-    EXPECT_EQ(firstSpringDifference(one.exportHistory(), two.exportHistory()), "");
+    EXPECT_EQ(demtest::firstDifference(one.particles(), two.particles()), "");
+    EXPECT_EQ(demtest::firstSpringDifference(one.exportHistory(), two.exportHistory()), "");
     EXPECT_GT(two.neighborList().buildCount(), 2);
 }
 
