@@ -1,8 +1,8 @@
 #pragma once
 // How thick the skin of the next neighbour list is. A fixed skin suits systems whose data fit in
 // the caches. Beyond them an old list costs more per step than a fresh one: at N = 524288,
-// sheared at rate 1e-3, one thread, the kernel ran 15 % slower on a list aged 300 to 1200 steps
-// than on lists rebuilt every 100 (builds not timed), and a skin of 0.1 instead of 0.3 made the
+// sheared at rate 1e-3, one thread, steps ran 15 % slower on a list aged 300 to 1200 steps than
+// on lists rebuilt every 100 (builds not timed), and a skin of 0.1 instead of 0.3 made the
 // whole run 6 % faster on one and two threads, builds included (docs/architecture.md, "A skin
 // that follows the list's lifetime"). But a thin skin at a high rate rebuilds all the time (rate
 // 1e-2, N = 65536: skin 0.1 cost 1.5 times skin 0.3). So a large system's skin follows how long
@@ -10,24 +10,33 @@
 // thread count and, since the checkpoint records the skin in use, after a restart.
 // Units: d0 for skins, steps for lifetimes.
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 
 namespace dem {
 
 struct SkinPolicy {
-    /// Lists live about this many steps when the skin adapts (measured at N = 65536 and 524288:
-    /// lists of 400 to 800 steps beat both 2000 and 150).
+    /// Lists live about this many steps when the skin adapts (N = 65536, rate 1e-3, one thread:
+    /// fixed skins whose lists lived 400, 800 and 2000 steps ran 21.0, 22.3 and 23.6 ns per
+    /// particle-step, builds included).
     static constexpr std::int64_t kTargetLifetime = 400;
-    /// The thinnest skin it picks [d0]: below that the slots' gaps, not the skin, bound the list.
+    /// The thinnest skin it picks [d0]: the thinnest measured (thinner was not tried).
     static constexpr double kThinnest = 0.05;
     /// Systems of this many particles and more adapt their skin (N = 32768 on one thread gained
     /// 4 % from skin 0.1, two threads neither gained nor lost; N = 8192 on two threads lost 3 %).
     static constexpr std::size_t kAdaptiveFrom = 32768;
 
+    /// The first list's skin where it adapts [d0]: no lifetime is known yet; 0.1 beat 0.3 at every
+    /// large size measured at rates up to 1e-3, and a faster flow's lists grow from it within a
+    /// few builds.
+    static constexpr double kFirst = 0.1;
+
     double largest = 0.3; ///< the scene's `skin`, which no list exceeds
     bool adaptive = false;
     std::int64_t target_lifetime = kTargetLifetime; ///< steps (tests shorten it)
 
+    /// The skin of the first list.
+    double first() const { return adaptive ? std::min(kFirst, largest) : largest; }
     /// The skin of the list built after one of skin `current` lived `lifetime` steps: scaled by
     /// target_lifetime / lifetime (a list lives about in proportion to its skin), by at most a
     /// factor 2 either way per build, within [kThinnest, largest]. Fixed: `largest`.

@@ -120,9 +120,9 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
 
 void Simulation::rebuildList() {
     syncParticles();
-    // The first list takes the largest skin, each later one follows how long the last lived.
+    // Each list but the first takes its skin from how long the last one lived.
     const double skin = list_.buildCount() == 0
-                            ? skin_policy_.largest
+                            ? skin_policy_.first()
                             : skin_policy_.next(list_.skin(), box_.step() - list_.buildStep());
     list_.build(particles_, box_, skin);
     adoptKernelOrder();

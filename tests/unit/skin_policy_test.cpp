@@ -24,10 +24,12 @@ TEST(UnitSkinPolicy, TheSkinFollowsTheLastListsLifetimeWithinItsBounds) {
     fixed.largest = 0.3;
     EXPECT_EQ(fixed.next(0.1, 5), 0.3);
     EXPECT_EQ(fixed.next(0.3, 100000), 0.3);
+    EXPECT_EQ(fixed.first(), 0.3);
 
     dem::SkinPolicy adaptive = fixed;
     adaptive.adaptive = true;
     adaptive.target_lifetime = 400;
+    EXPECT_EQ(adaptive.first(), dem::SkinPolicy::kFirst);
     EXPECT_DOUBLE_EQ(adaptive.next(0.2, 400), 0.2);
     EXPECT_DOUBLE_EQ(adaptive.next(0.2, 800), 0.1);
     EXPECT_DOUBLE_EQ(adaptive.next(0.1, 320), 0.125);
@@ -39,6 +41,7 @@ TEST(UnitSkinPolicy, TheSkinFollowsTheLastListsLifetimeWithinItsBounds) {
     dem::SkinPolicy thin = adaptive;
     thin.largest = 0.02; // a scene's skin below the thinnest stays as given
     EXPECT_DOUBLE_EQ(thin.next(0.02, 100000), 0.02);
+    EXPECT_EQ(thin.first(), 0.02);
 }
 
 /// A sheared scene whose lists live long against a short target lifetime, so that the skin
