@@ -186,7 +186,10 @@ of the block 4 ahead and for the neighbours' records of the block 2 ahead; what 
 is the step's memory traffic, about 600 bytes per particle-step, and more in a sheared steady state,
 whose list reads more slots as a list ages (docs/architecture.md). The list lives as long as the
 non-affine motion allows (its skin criterion works in the frame that shears with the box), so a tall
-box rebuilds no more often than a small one.
+box rebuilds no more often than a small one. From 32768 particles each list's skin follows how long
+the last one lived (0.1 first, lists of about 400 steps, within [0.05, 0.3]): beyond the caches an
+old list costs more per step than a build (docs/architecture.md, "A skin that follows the list's
+lifetime"). The LAMMPS runs keep the peer input's fixed skin 0.3 (`neighbor 0.3 bin`).
 
 Two threads: the kernel needs whole cores. When the VM's two vCPUs are not two whole cores (the
 "machine" column falls towards 1, or the cores are loaded by a neighbour), dem-sim's second
