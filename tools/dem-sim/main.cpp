@@ -53,10 +53,9 @@ po::options_description sceneOptions(dem::RunParameters& p) {
         "steps", po::value(&p.steps)->default_value(p.steps),
         "target shear steps (total for the run); -1: from strain [-]")(
         "dt", po::value(&p.dt)->default_value(p.dt), "time step [sqrt(m0/kn)]")(
-        "skin", po::value(&p.skin)->default_value(p.skin),
-        "Verlet skin [d0]; from 32768 particles the largest, each list's adapts to the last list's "
-        "lifetime")("overlap-guard", po::value(&p.overlap_guard)->default_value(p.overlap_guard),
-                    "stop when a sampled overlap exceeds this fraction of d_ij; 0: off [-]")(
+        "skin", po::value(&p.skin)->default_value(p.skin), "Verlet skin [d0] (max if N>=32768)")(
+        "overlap-guard", po::value(&p.overlap_guard)->default_value(p.overlap_guard),
+        "stop when a sampled overlap exceeds this fraction of d_ij; 0: off [-]")(
         "sample-interval", po::value(&p.sample_interval)->default_value(p.sample_interval),
         "steps between observable samples [-]")(
         "frame-interval", po::value(&p.frame_interval)->default_value(p.frame_interval),
