@@ -216,6 +216,19 @@ def main():
     check(r.returncode != 0 and "--memroy" in r.stderr and len(r.stderr.strip().splitlines()) == 1,
           "dem-bench-machine names an unknown option in one line")
 
+    # An impossible list skin in a checkpoint (written as valid HDF5, so no checksum catches it): a
+    # restart refuses it in one line naming the file and the checkpoint, and leaves the file as it was.
+    shutil.copy("run.h5", "bad-skin.h5")
+    with h5py.File("bad-skin.h5", "r+") as f:
+        skins = f["checkpoints/list_skin"][:]
+        skins[-1] = -0.5
+        f["checkpoints/list_skin"][:] = skins
+    before = digest("bad-skin.h5")
+    r = run([sim, "--restart", "bad-skin.h5", "--steps", "400", "-q"])
+    check(r.returncode != 0 and "bad-skin.h5" in r.stderr and "skin" in r.stderr
+          and len(r.stderr.strip().splitlines()) == 1 and digest("bad-skin.h5") == before,
+          "a restart refuses a checkpoint's impossible list skin in one line, leaving the file")
+
     # A schema-1.1 file continued by this version keeps its version and layout; --verify then says
     # why its segments agree to round-off only (their checkpoints lack the 1.2 list record).
     sample = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "run-schema-1.1.h5")
