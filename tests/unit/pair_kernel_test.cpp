@@ -12,22 +12,9 @@
 namespace {
 
 void expectSameState(const dem::Simulation& a, const dem::Simulation& b, int step) {
-    const dem::Particles &p = a.particles(), &q = b.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        ASSERT_EQ(p.x[i], q.x[i]) << "step " << step << " particle " << i;
-        ASSERT_EQ(p.vx[i], q.vx[i]) << "step " << step << " particle " << i;
-        ASSERT_EQ(p.omega[i], q.omega[i]) << "step " << step << " particle " << i;
-        ASSERT_EQ(p.fx[i], q.fx[i]) << "step " << step << " particle " << i;
-        ASSERT_EQ(p.torque[i], q.torque[i]) << "step " << step << " particle " << i;
-    }
-    const std::vector<dem::ContactRecord> ha = a.exportHistory(), hb = b.exportHistory();
-    ASSERT_EQ(ha.size(), hb.size()) << "step " << step << ": springs differ in number";
-    for (std::size_t k = 0; k < ha.size(); ++k) {
-        ASSERT_EQ(ha[k].id_i, hb[k].id_i) << "step " << step;
-        ASSERT_EQ(ha[k].id_j, hb[k].id_j) << "step " << step;
-        ASSERT_EQ(ha[k].sx, hb[k].sx) << "step " << step;
-        ASSERT_EQ(ha[k].sy, hb[k].sy) << "step " << step;
-    }
+    ASSERT_EQ(demtest::firstDifference(a.particles(), b.particles()), "") << "step " << step;
+    ASSERT_EQ(demtest::firstSpringDifference(a.exportHistory(), b.exportHistory()), "")
+        << "step " << step;
 }
 
 /// The run under test and its two references: one that visits every slot, and one restored from
