@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -35,7 +35,8 @@ void numberAlongSnake(PreparedState& st, double box_length) {
     }
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
     Particles sorted;
     sorted.resize(n);
     std::vector<std::int64_t> new_id(n); // by old index (old ids are 1..N in index order)
@@ -51,7 +52,8 @@ void numberAlongSnake(PreparedState& st, double box_length) {
     }
     p = std::move(sorted);
     for (ContactRecord& r : st.history) {
-        std::int64_t a = new_id[static_cast<std::size_t>(r.id_i - 1)], b = new_id[static_cast<std::size_t>(r.id_j - 1)];
+        std::int64_t a = new_id[static_cast<std::size_t>(r.id_i - 1)],
+                     b = new_id[static_cast<std::size_t>(r.id_j - 1)];
         if (a > b) {
             // The record holds the (i, j) spring; the (j, i) one is its exact negation.
             std::swap(a, b);
@@ -61,9 +63,10 @@ void numberAlongSnake(PreparedState& st, double box_length) {
         r.id_i = a;
         r.id_j = b;
     }
-    std::sort(st.history.begin(), st.history.end(), [](const ContactRecord& a, const ContactRecord& b) {
-        return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
-    });
+    std::sort(st.history.begin(), st.history.end(),
+              [](const ContactRecord& a, const ContactRecord& b) {
+                  return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
+              });
 }
 
 } // namespace
