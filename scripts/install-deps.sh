@@ -3,7 +3,7 @@
 # A no-op when the packages are already present.
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config clang-format
   libhdf5-dev hdf5-tools libeigen3-dev libboost-program-options-dev libfftw3-dev
   libgtest-dev libcairo2-dev
   lammps

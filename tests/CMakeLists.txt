@@ -34,6 +34,8 @@ add_test(NAME reader_mutation_fuzz
 add_test(NAME interop_h5py_mdanalysis
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop/check_mdanalysis.py ${PROJECT_BINARY_DIR}
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/interop)
+add_test(NAME source_format
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 
 get_property(dem_script_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${dem_script_tests} PROPERTIES ENVIRONMENT "${DEM_TEST_ENV}")
