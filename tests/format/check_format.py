@@ -43,12 +43,13 @@ def main():
         if r.returncode != 0:
             # The first diagnostic says where: "PATH:LINE:COLUMN: error: ...".
             first = next((line for line in r.stderr.splitlines() if ": error:" in line), "")
-            where = first.split(": error:")[0].split(":")[1:3] if first else []
-            at = ":" + ":".join(where) if len(where) == 2 else ""
+            where = first.split(": error:")[0].rsplit(":", 2)
+            at = f":{where[1]}:{where[2]}" if len(where) == 3 else ""
             unformatted.append(path)
             print(f"{os.path.relpath(path, args.source_dir)}{at}: not formatted by .clang-format; "
                   f"run clang-format -i on it")
-    print(f"{len(files) - len(unformatted)} of {len(files)} C++ files formatted")
+    version = subprocess.run([tool, "--version"], capture_output=True, text=True).stdout.strip()
+    print(f"{len(files) - len(unformatted)} of {len(files)} C++ files formatted ({version})")
     return 1 if unformatted or not files else 0
 
 
