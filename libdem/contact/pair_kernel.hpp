@@ -112,6 +112,11 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
     double* __restrict hist_x = Friction::hasHistory ? list.history().sx.data() : nullptr;
     double* __restrict hist_y = Friction::hasHistory ? list.history().sy.data() : nullptr;
     const LaneSeparation images(box);
+    // Storage in kernel order (a Simulation renumbers it at every build): a whole block's forces
+    // go out as registers, not lane by lane through the order (about 190 scalar instructions a
+    // block). Interleaved, best of 5 to 7, ns per particle-step: N = 8192 one thread 15.4 -> 14.7,
+    // two threads 9.0 -> 8.5; N = 524288 sheared 30.8 -> 29.7. The same bits.
+    const bool identity_order = list.kernelOrderIsIdentity();
 
     for (std::size_t b = block_begin; b < block_end; ++b) {
         std::uint32_t own[W];
@@ -238,6 +243,12 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                             zeroUnless(contact, fs2));
                 acc.contacts += zeroUnless(contact, simd::broadcast(1.0));
             }
+        }
+        if (!Sample && identity_order && (b + 1) * W <= n) {
+            simd::store(p.fx.data() + b * W, fx);
+            simd::store(p.fy.data() + b * W, fy);
+            simd::store(p.torque.data() + b * W, tq);
+            continue;
         }
         for (int l = 0; l < W; ++l) {
             const std::size_t k = b * W + l;

@@ -297,6 +297,7 @@ void NeighborList::sortWindowsByLoad(std::vector<CandidateRow>& rows) {
 void NeighborList::build(const Particles& p, const LeesEdwardsBox& box, double skin) {
     if (!(skin >= 0.0)) throw std::invalid_argument("neighbour list: skin must be >= 0");
     skin_ = skin;
+    order_is_identity_ = false; // a build orders the particles afresh
     const std::size_t n = p.size();
     // Springs of the old list by storage index, only the non-zero ones (the contacts); the
     // buffers are kept for their capacity.
@@ -444,6 +445,7 @@ std::vector<std::uint32_t> NeighborList::renumberToKernelOrder() {
         order_[k] = static_cast<std::uint32_t>(std::min(k, n - 1));
     for (std::size_t k = 0; k < n; ++k)
         position_[k] = static_cast<std::uint32_t>(k);
+    order_is_identity_ = true;
     return old_of;
 }
 

@@ -172,6 +172,9 @@ public:
     /// Storage index of the particle at each kernel position; padded to whole blocks by repeating
     /// the last particle (padding lanes have empty rows).
     const std::vector<std::uint32_t>& kernelOrder() const { return order_; }
+    /// Kernel position k holds storage index k (after renumberToKernelOrder(), until the next
+    /// build): the kernel may then store a block's forces as whole registers.
+    bool kernelOrderIsIdentity() const { return order_is_identity_; }
     std::size_t blockCount() const { return block_slots_.size(); }
     std::uint32_t blockSlots(std::size_t b) const { return block_slots_[b]; }
     std::uint32_t blockStart(std::size_t b) const { return block_start_[b]; }
@@ -240,6 +243,7 @@ private:
     double cell_skin_; ///< the skin given at construction, which sizes the cells
     double range_factor_;
     bool keep_history_;
+    bool order_is_identity_ = false;      ///< kernelOrderIsIdentity()
     std::vector<std::uint32_t> order_;    ///< kernel position -> storage index (padded)
     std::vector<std::uint32_t> position_; ///< storage index -> kernel position
     std::vector<std::uint32_t> block_slots_, block_start_;

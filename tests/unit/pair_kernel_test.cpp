@@ -174,3 +174,61 @@ TEST(UnitPairKernel, ReachRefreshesInTeamRunsChangeNoBit) {
 }
 
 } // namespace
+
+// Guards the kernel's register stores of a block's forces (used while the storage is in kernel
+// order, NeighborList::kernelOrderIsIdentity()): they must give the bits of the lane-by-lane
+// stores through the kernel order, the last, partial block included, and a build must end them
+// (its new order is not the storage's).
+TEST(UnitPairKernel, ForcesStoredAsRegistersMatchTheLaneByLaneStores) {
+    double L = 0.0;
+    const dem::Particles start = demtest::denseLattice(14, L); // 196 disks: 12 blocks and 4 lanes
+    ASSERT_NE(start.size() % dem::NeighborList::kLanes, 0u);
+    const dem::ContactParameters law = demtest::contactParameters(1.0, 0.5, 0.5, 0.5, 0.02);
+    const dem::LeesEdwardsBox box(L, L, 0.05, 2.5e-2);
+    dem::ForceField ff(law, box.dt());
+    dem::NeighborList list(ff.interactionRange(dem::maxRadius(start)), 0.2, ff.needsHistory(),
+                           law.rangeFactor());
+    std::vector<dem::simd::ParticleRecord> records;
+    auto evaluate = [&](dem::Particles& p) {
+        dem::gatherRecords(p, list, records);
+        ff.compute(records, p, box, list, nullptr, false);
+    };
+
+    dem::Particles lanes = start; // storage in lattice order: the kernel order differs
+    list.build(lanes, box);
+    ASSERT_FALSE(list.kernelOrderIsIdentity());
+    evaluate(lanes);
+
+    const std::vector<std::uint32_t> old_of = list.renumberToKernelOrder();
+    ASSERT_TRUE(list.kernelOrderIsIdentity());
+    dem::Particles registers = start;
+    for (std::size_t k = 0; k < start.size(); ++k) {
+        const std::size_t i = old_of[k];
+        registers.id[k] = start.id[i];
+        registers.type[k] = start.type[i];
+        registers.radius[k] = start.radius[i];
+        registers.mass[k] = start.mass[i];
+        registers.x[k] = start.x[i];
+        registers.y[k] = start.y[i];
+        registers.vx[k] = start.vx[i];
+        registers.vy[k] = start.vy[i];
+        registers.omega[k] = start.omega[i];
+    }
+    evaluate(registers);
+    int touched = 0;
+    for (std::size_t k = 0; k < start.size(); ++k) {
+        const std::size_t i = old_of[k];
+        ASSERT_TRUE(demtest::sameBits(registers.fx[k], lanes.fx[i])) << "particle " << i;
+        ASSERT_TRUE(demtest::sameBits(registers.fy[k], lanes.fy[i])) << "particle " << i;
+        ASSERT_TRUE(demtest::sameBits(registers.torque[k], lanes.torque[i])) << "particle " << i;
+        touched += lanes.fx[i] != 0.0;
+    }
+    EXPECT_GT(touched, 150) << "too few disks with a force to compare";
+
+    // A build orders the particles afresh: the lattice-order storage again, lane by lane.
+    dem::Particles again = start;
+    list.build(again, box);
+    ASSERT_FALSE(list.kernelOrderIsIdentity());
+    evaluate(again);
+    EXPECT_EQ(demtest::firstDifference(again, lanes), "");
+}
