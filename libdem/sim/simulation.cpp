@@ -42,22 +42,6 @@ double maxRadius(const Particles& p) {
 
 namespace {
 
-/// Particle `from` of src becomes particle `to` of dst, every field.
-void copyParticle(const Particles& src, std::size_t from, Particles& dst, std::size_t to) {
-    dst.id[to] = src.id[from];
-    dst.type[to] = src.type[from];
-    dst.radius[to] = src.radius[from];
-    dst.mass[to] = src.mass[from];
-    dst.x[to] = src.x[from];
-    dst.y[to] = src.y[from];
-    dst.vx[to] = src.vx[from];
-    dst.vy[to] = src.vy[from];
-    dst.omega[to] = src.omega[from];
-    dst.fx[to] = src.fx[from];
-    dst.fy[to] = src.fy[from];
-    dst.torque[to] = src.torque[from];
-}
-
 /// The dynamic state a kernel record carries, into particle i.
 void takeDynamicState(const simd::ParticleRecord& r, Particles& p, std::size_t i) {
     p.x[i] = r.x;

@@ -36,6 +36,22 @@ struct Particles {
     }
 };
 
+/// Particle `from` of src becomes particle `to` of dst, every field.
+inline void copyParticle(const Particles& src, std::size_t from, Particles& dst, std::size_t to) {
+    dst.id[to] = src.id[from];
+    dst.type[to] = src.type[from];
+    dst.radius[to] = src.radius[from];
+    dst.mass[to] = src.mass[from];
+    dst.x[to] = src.x[from];
+    dst.y[to] = src.y[from];
+    dst.vx[to] = src.vx[from];
+    dst.vy[to] = src.vy[from];
+    dst.omega[to] = src.omega[from];
+    dst.fx[to] = src.fx[from];
+    dst.fy[to] = src.fy[from];
+    dst.torque[to] = src.torque[from];
+}
+
 /// Disk moment of inertia I = m d^2 / 8 = m r^2 / 2 (paper, below eq. eom_rot).
 inline double diskInertia(double mass, double radius) {
     return 0.5 * mass * radius * radius;

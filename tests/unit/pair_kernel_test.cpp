@@ -201,19 +201,9 @@ TEST(UnitPairKernel, ForcesStoredAsRegistersMatchTheLaneByLaneStores) {
 
     const std::vector<std::uint32_t> old_of = list.renumberToKernelOrder();
     ASSERT_TRUE(list.kernelOrderIsIdentity());
-    dem::Particles registers = start;
-    for (std::size_t k = 0; k < start.size(); ++k) {
-        const std::size_t i = old_of[k];
-        registers.id[k] = start.id[i];
-        registers.type[k] = start.type[i];
-        registers.radius[k] = start.radius[i];
-        registers.mass[k] = start.mass[i];
-        registers.x[k] = start.x[i];
-        registers.y[k] = start.y[i];
-        registers.vx[k] = start.vx[i];
-        registers.vy[k] = start.vy[i];
-        registers.omega[k] = start.omega[i];
-    }
+    dem::Particles registers = start; // the storage renumbered as a Simulation renumbers it
+    for (std::size_t k = 0; k < start.size(); ++k)
+        dem::copyParticle(start, old_of[k], registers, k);
     evaluate(registers);
     int touched = 0;
     for (std::size_t k = 0; k < start.size(); ++k) {
