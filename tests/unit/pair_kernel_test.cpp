@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -173,8 +174,6 @@ TEST(UnitPairKernel, ReachRefreshesInTeamRunsChangeNoBit) {
     }
 }
 
-} // namespace
-
 // Guards the kernel's register stores of a block's forces (used while the storage is in kernel
 // order, NeighborList::kernelOrderIsIdentity()): they must give the bits of the lane-by-lane
 // stores through the kernel order, the last, partial block included, and a build must end them
@@ -205,15 +204,13 @@ TEST(UnitPairKernel, ForcesStoredAsRegistersMatchTheLaneByLaneStores) {
     for (std::size_t k = 0; k < start.size(); ++k)
         dem::copyParticle(start, old_of[k], registers, k);
     evaluate(registers);
-    int touched = 0;
-    for (std::size_t k = 0; k < start.size(); ++k) {
-        const std::size_t i = old_of[k];
-        ASSERT_TRUE(demtest::sameBits(registers.fx[k], lanes.fx[i])) << "particle " << i;
-        ASSERT_TRUE(demtest::sameBits(registers.fy[k], lanes.fy[i])) << "particle " << i;
-        ASSERT_TRUE(demtest::sameBits(registers.torque[k], lanes.torque[i])) << "particle " << i;
-        touched += lanes.fx[i] != 0.0;
-    }
-    EXPECT_GT(touched, 150) << "too few disks with a force to compare";
+    dem::Particles lanes_renumbered = lanes;
+    for (std::size_t k = 0; k < start.size(); ++k)
+        dem::copyParticle(lanes, old_of[k], lanes_renumbered, k);
+    EXPECT_EQ(demtest::firstDifference(registers, lanes_renumbered), "");
+    EXPECT_GT(std::count_if(lanes.fx.begin(), lanes.fx.end(), [](double f) { return f != 0.0; }),
+              150)
+        << "too few disks with a force to compare";
 
     // A build orders the particles afresh: the lattice-order storage again, lane by lane.
     dem::Particles again = start;
@@ -222,3 +219,5 @@ TEST(UnitPairKernel, ForcesStoredAsRegistersMatchTheLaneByLaneStores) {
     evaluate(again);
     EXPECT_EQ(demtest::firstDifference(again, lanes), "");
 }
+
+} // namespace
