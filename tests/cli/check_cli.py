@@ -9,32 +9,18 @@ LAMMPS data files that dem-sim reads back to the same state.
 Usage: check_cli.py BUILD_DIR [--workdir DIR]
 """
 import argparse
-import hashlib
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
 import h5py
 import numpy as np
 
-failures = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checklist import Checklist, digest, run  # noqa: E402
 
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
-
-
-def run(args, **kw):
-    return subprocess.run(args, capture_output=True, text=True, timeout=600, **kw)
-
-
-def digest(path):
-    with open(path, "rb") as f:
-        return hashlib.sha256(f.read()).hexdigest()
+check = Checklist()
 
 
 def main():
@@ -243,11 +229,7 @@ def main():
     check(v.returncode == 4 and differing and all("no complete neighbour-list record" in l for l in differing),
           "--verify of a schema-1.1 file names the missing list record where a segment differs")
 
-    if failures:
-        print(f"{len(failures)} failed")
-        return 1
-    print("CLI checks: all passed")
-    return 0
+    return check.finish("CLI checks: all passed")
 
 
 if __name__ == "__main__":

@@ -17,6 +17,9 @@ import warnings
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checklist import Checklist  # noqa: E402
+
 
 def main():
     ap = argparse.ArgumentParser()
@@ -33,12 +36,7 @@ def main():
                        capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("dem-sim failed: " + r.stderr)
-    failures = []
-
-    def check(ok, what):
-        print(("ok   " if ok else "FAIL ") + what)
-        if not ok:
-            failures.append(what)
+    check = Checklist()
 
     with h5py.File("run.h5", "r") as f:
         pos = f["particles/all/position/value"][:]
@@ -64,11 +62,7 @@ def main():
             gamma = math.degrees(math.atan2(ly, offset))
             check(abs(ts.dimensions[0] - lx) < 1e-4 and abs(ts.dimensions[5] - gamma) < 1e-3,
                   f"frame {k}: the sheared cell reads as a triclinic box (gamma {ts.dimensions[5]:.4f} deg)")
-    if failures:
-        print(f"{len(failures)} failed")
-        return 1
-    print("interoperability: h5py and MDAnalysis read the run file")
-    return 0
+    return check.finish("interoperability: h5py and MDAnalysis read the run file")
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@
 Usage: check_restart.py BUILD_DIR [--workdir DIR] [--kills K]
 """
 import argparse
-import hashlib
 import json
 import os
 import random
@@ -28,22 +27,10 @@ import time
 import h5py
 import numpy as np
 
-failures = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checklist import Checklist, digest, run  # noqa: E402
 
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what, flush=True)
-    if not condition:
-        failures.append(what)
-
-
-def run(args, **kw):
-    return subprocess.run(args, capture_output=True, text=True, timeout=900, **kw)
-
-
-def digest(path):
-    with open(path, "rb") as f:
-        return hashlib.sha256(f.read()).hexdigest()
+check = Checklist()
 
 
 def final_state(path):
@@ -284,11 +271,7 @@ def main():
     r = run([sim] + base + ["--steps", "10", "--out", "/proc/no-such-dir/x.h5"])
     check(r.returncode != 0 and "/proc/no-such-dir/x.h5" in r.stderr, "an unwritable output path is reported")
 
-    if failures:
-        print(f"{len(failures)} failed")
-        return 1
-    print("restart checks: all passed")
-    return 0
+    return check.finish("restart checks: all passed")
 
 
 if __name__ == "__main__":
