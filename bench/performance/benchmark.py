@@ -27,11 +27,22 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 PEER = os.path.normpath(os.path.join(ROOT, "..", "shared", "peers", "lammps-fromdata.in"))
+# One-thread runs are pinned, both codes' runs of a repetition to the same CPU, the CPUs in turn
+# from one repetition to the next. On this VM one vCPU ran up to 27 % slower than the other for
+# minutes at a time (the same dem-sim run, 0.49 s against 0.63 s), and an unpinned process lands
+# on either: a ratio between two unpinned runs could compare two different CPUs.
+CPUS = sorted(os.sched_getaffinity(0))
 
 
-def run(cmd, env=None):
+def one_thread_cpu(repetition):
+    """The CPU for the one-thread runs of this repetition."""
+    return CPUS[repetition % len(CPUS)]
+
+
+def run(cmd, env=None, cpu=None):
     t0 = time.perf_counter()
-    r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    pin = None if cpu is None else (lambda: os.sched_setaffinity(0, {cpu}))
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, preexec_fn=pin)
     wall = time.perf_counter() - t0
     if r.returncode != 0:
         sys.exit(f"FAILED: {' '.join(cmd)}\n{r.stdout[-1500:]}\n{r.stderr[-1500:]}")
@@ -45,21 +56,21 @@ def peak_rss_kib(cmd):
     return int(r.stderr.strip().splitlines()[-1])
 
 
-def lammps(data, rate, steps, ranks):
+def lammps(data, rate, steps, ranks, cpu=None):
     cmd = ["lmp", "-in", PEER, "-var", "data", data, "-var", "rate", str(rate), "-var", "steps", str(steps),
            "-log", "none"]
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
-    out, wall = run(cmd, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    out, wall = run(cmd, env=dict(os.environ, OMP_NUM_THREADS="1"), cpu=cpu)
     loop = float(re.search(r"Loop time of ([0-9.eE+-]+)", out).group(1))
     return loop, wall
 
 
-def demsim(sim, data, rate, steps, threads, attraction, work, extra=()):
-    return demsim_output(sim, data, rate, steps, threads, attraction, work, extra)[:2]
+def demsim(sim, data, rate, steps, threads, attraction, work, extra=(), cpu=None):
+    return demsim_output(sim, data, rate, steps, threads, attraction, work, extra, cpu)[:2]
 
 
-def demsim_output(sim, data, rate, steps, threads, attraction, work, extra=()):
+def demsim_output(sim, data, rate, steps, threads, attraction, work, extra=(), cpu=None):
     """demsim, and its output."""
     out_file = os.path.join(work, "bench-run.h5")
     if os.path.exists(out_file):
@@ -70,7 +81,7 @@ def demsim_output(sim, data, rate, steps, threads, attraction, work, extra=()):
         options[extra[k]] = extra[k + 1]
     cmd = [sim, "--from-lammps", data, "--shear-rate", str(rate), "--steps", str(steps), "--threads", str(threads),
            "--attraction", str(attraction), "--out", out_file] + [x for kv in options.items() for x in kv]
-    out, wall = run(cmd)
+    out, wall = run(cmd, cpu=cpu)
     loop = float(re.search(r"shear: .*?, ([0-9.]+) s \(", out).group(1))
     return loop, wall, out
 
@@ -90,15 +101,16 @@ def marginal_costs(jobs, reps, work):
     times = [{1: [], 2: []} for _ in jobs]
     peer = [{1: [], 2: []} for _ in jobs]
     builds = [0 for _ in jobs]
-    for _ in range(reps):
+    for repetition in range(reps):
+        cpu = one_thread_cpu(repetition)
         for k, (sim, data, rate, steps, peer_steps) in enumerate(jobs):
             for f in (1, 2):
-                t, _, text = demsim_output(sim, data, rate, f * steps, 1, 0.0, work)
+                t, _, text = demsim_output(sim, data, rate, f * steps, 1, 0.0, work, cpu=cpu)
                 times[k][f].append(t)
                 if f == 2:
                     builds[k] = list_builds(text)
                 if peer_steps:
-                    peer[k][f].append(lammps(data, rate, f * peer_steps, 1)[0])
+                    peer[k][f].append(lammps(data, rate, f * peer_steps, 1, cpu)[0])
     results = []
     for k, (_, _, _, _, peer_steps) in enumerate(jobs):
         peer_cost = max(min(peer[k][2]) - min(peer[k][1]), 1e-9) if peer_steps else None
@@ -226,6 +238,8 @@ def targets_section(rows, scaling, effect_rows):
                      f"{median(theirs):.2f}, {min(theirs):.2f} to {max(theirs):.2f})")
         if note := shared_core_note(rows):
             lines.append(note)
+    if note := cpu_note(rows):
+        lines.append(note)
     effects = dict(effect_rows)
     cohesive = next((v for k, v in effects.items() if k.startswith("cohesive")), None)
     dry = effect_rows[0][1] if effect_rows else None
@@ -255,24 +269,31 @@ def side_by_side(build, data_file, n, rate, steps, reps, work, label):
     machine = machine_probe(build)
     keys = [(a, threads) for a in (0.0, 1e-3) for threads in (1, 2)]
     times = {key: dict(lmp_loop=[], lmp_wall=[], ours_loop=[], ours_wall=[]) for key in keys}
+    cpus = []  # the CPU of each repetition's one-thread runs
     # Interleaved: in every repetition LAMMPS and dem-sim, one thread and two, dry and cohesive, so
     # that every row of a case saw the machine in the same states. LAMMPS has no attraction: its dry
     # run stands beside both dem-sim runs.
-    for _ in range(reps):
+    for repetition in range(reps):
+        cpus.append(one_thread_cpu(repetition))
         for threads in (1, 2):
-            l, w = lammps(data_file, rate, steps, threads)
+            cpu = cpus[-1] if threads == 1 else None
+            l, w = lammps(data_file, rate, steps, threads, cpu)
             for a in (0.0, 1e-3):
                 times[(a, threads)]["lmp_loop"].append(l)
                 times[(a, threads)]["lmp_wall"].append(w)
             for a in (0.0, 1e-3):
-                l, w = demsim(sim, data_file, rate, steps, threads, a, work)
+                l, w = demsim(sim, data_file, rate, steps, threads, a, work, cpu=cpu)
                 times[(a, threads)]["ours_loop"].append(l)
                 times[(a, threads)]["ours_wall"].append(w)
     ps = lambda t: n * steps / min(t)
     spread = lambda t: max(t) / min(t) - 1.0  # slowest repetition over the fastest
     rows = []
     for a, threads in keys:
-        rows.append(dict(label, rate=rate, a=a, threads=threads, machine=machine["vector_speedup"],
+        # One thread's best on each CPU: how far apart the VM's CPUs were (a ratio is within one).
+        by_cpu = {c: (n * steps / min(t for t, u in zip(times[(a, threads)]["lmp_loop"], cpus) if u == c),
+                      n * steps / min(t for t, u in zip(times[(a, threads)]["ours_loop"], cpus) if u == c))
+                  for c in sorted(set(cpus))} if threads == 1 else {}
+        rows.append(dict(label, rate=rate, a=a, threads=threads, machine=machine["vector_speedup"], by_cpu=by_cpu,
                          ours_spread=spread(times[(a, threads)]["ours_loop"]),
                          lmp_spread=spread(times[(a, threads)]["lmp_loop"]),
                          **{key: ps(value) for key, value in times[(a, threads)].items()}))
@@ -296,6 +317,23 @@ def atom_count(data_file):
     sys.exit(f"benchmark: {data_file} is not a LAMMPS data file (no 'N atoms' line)")
 
 
+def cpu_note(rows):
+    """A line on how far apart the CPUs were for one thread (dry rows), or None on one CPU."""
+    dry = [r for r in rows if r["threads"] == 1 and r["a"] == 0.0 and len(r["by_cpu"]) > 1]
+    if not dry:
+        return None
+    parts = []
+    for r in dry:
+        where = f"phi {r['phi']} " if "phi" in r else ""
+        cpus = sorted(r["by_cpu"])
+        parts.append(f"{where}rate {r['rate']:g}: dem-sim " +
+                     " / ".join(f"{r['by_cpu'][c][1]:.3g}" for c in cpus) + ", LAMMPS " +
+                     " / ".join(f"{r['by_cpu'][c][0]:.3g}" for c in cpus) + " ps/s, ratio " +
+                     " / ".join(f"{r['by_cpu'][c][1] / r['by_cpu'][c][0]:.2f}" for c in cpus))
+    return (f"- one thread, dry, best on CPU {' / '.join(str(c) for c in sorted(dry[0]['by_cpu']))} (each "
+            "repetition's one-thread runs, both codes', pinned to one CPU, the CPUs in turn): " + "; ".join(parts))
+
+
 def shared_core_note(rows):
     """A line for the summary when the VM's probe found the two vCPUs sharing one core's vector
     units before some case (the machine column well below 2), else None."""
@@ -311,7 +349,8 @@ def shared_core_note(rows):
 def given_file_page(data_file, n, rows, steps, reps):
     """The side-by-side table for a data file the user gave (--data)."""
     lines = [f"# dem-sim against stock LAMMPS on {os.path.basename(data_file)}", "",
-             f"N = {n}, {steps} steps per run, best of {reps} interleaved repetitions, run from the file by both "
+             f"N = {n}, {steps} steps per run, best of {reps} interleaved repetitions (a repetition's one-thread "
+             "runs of both codes pinned to one CPU, the CPUs in turn), run from the file by both "
              "codes (`bench/performance/run.sh BUILD --data FILE`). LAMMPS has no attraction: rows with a = 1e-3 "
              "compare cohesive dem-sim with the dry LAMMPS run of the same repetitions. \"machine\": what the VM "
              "gave two threads just before the case (docs/performance.md).", "",
@@ -327,6 +366,8 @@ def given_file_page(data_file, n, rows, steps, reps):
                      f"(LAMMPS's two ranks {by[(0.0, 2)]['lmp_loop'] / by[(0.0, 1)]['lmp_loop']:.2f}); cohesive over dry "
                      f"{by[(1e-3, 1)]['ours_loop'] / by[(0.0, 1)]['ours_loop']:.2f}")
     if note := shared_core_note(rows):
+        lines.append(note)
+    if note := cpu_note(rows):
         lines.append(note)
     return "\n".join(lines) + "\n"
 
@@ -416,10 +457,11 @@ def main():
              "relax", "20000", "-var", "steps", "0", "-var", "seed", "7", "-log", "none"])
     lammps_rows = []
     times = {threads: dict(lmp_loop=[], ours_loop=[]) for threads in (1, 2)}
-    for _ in range(reps):
+    for repetition in range(reps):
         for threads in (1, 2):
-            times[threads]["lmp_loop"].append(lammps(lammps_data, 1e-4, steps, threads)[0])
-            times[threads]["ours_loop"].append(demsim(sim, lammps_data, 1e-4, steps, threads, 0.0, work)[0])
+            cpu = one_thread_cpu(repetition) if threads == 1 else None
+            times[threads]["lmp_loop"].append(lammps(lammps_data, 1e-4, steps, threads, cpu)[0])
+            times[threads]["ours_loop"].append(demsim(sim, lammps_data, 1e-4, steps, threads, 0.0, work, cpu=cpu)[0])
     for threads in (1, 2):
         ps = lambda t: n * steps / min(t)
         lammps_rows.append(dict(threads=threads, lmp_loop=ps(times[threads]["lmp_loop"]),
@@ -446,23 +488,25 @@ def main():
         ("stress sampled every 10 steps", 1e-4, 0.0, ["--sample-interval", "10"]),
     ]
     effects = {v[0]: [] for v in variants}
-    for _ in range(reps):
+    for repetition in range(reps):
         for name, rate, a, extra in variants:
             binary = extra[1] if extra[:1] == ["binary"] else sim
             options = [] if extra[:1] == ["binary"] else extra
-            effects[name].append(demsim(binary, data[0.80], rate, steps, 1, a, work, options)[0])
+            effects[name].append(demsim(binary, data[0.80], rate, steps, 1, a, work, options,
+                                        one_thread_cpu(repetition))[0])
     effect_rows = [(name, n * steps / min(t)) for name, t in effects.items()]
     for name, ps in effect_rows:
         print(f"{name}: {ps:.3g} ps/s ({ps / effect_rows[0][1]:.2f} x dry)", flush=True)
 
     # Output cost: checkpoints and snapshot frames, per write and at the default cadences.
     out_steps = 4 * steps
-    plain = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work)[0] for _ in range(reps))
+    plain = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, cpu=one_thread_cpu(k))[0]
+                for k in range(reps))
     every = out_steps // 8
-    ckpt = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
-                                    ["--checkpoint-interval", str(every)])[0] for _ in range(reps))
-    frames = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work,
-                                      ["--frame-interval", str(every)])[0] for _ in range(reps))
+    ckpt = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, ["--checkpoint-interval", str(every)],
+                      one_thread_cpu(k))[0] for k in range(reps))
+    frames = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, ["--frame-interval", str(every)],
+                        one_thread_cpu(k))[0] for k in range(reps))
     per_ckpt = max(0.0, ckpt - plain) / 8
     per_frame = max(0.0, frames - plain) / 8
     output = dict(plain=plain, steps=out_steps, per_ckpt=per_ckpt, per_frame=per_frame)
@@ -490,7 +534,7 @@ def main():
             run([sim, "--from-lammps", base, "--shear-rate", str(sheared_rate), "--steps", str(shear_steps),
                  "--checkpoint-wall", "0", "--sample-interval", str(shear_steps), "--out", h5, "-q"])
             run([export, h5, "--format", "lammps-data", "--out", sheared_base[base]])
-    sizes = [(1024, base_small, 1), (8192, data[0.80], 1), (65536, base_small, 8), (524288, data[0.80], 8)]
+    sizes = [(1024, base_small, 1), (n, data[0.80], 1), (65536, base_small, 8), (64 * n, data[0.80], 8)]
     if args.quick:
         sizes = sizes[:2]
     # Every file first, then the timed runs, all sizes in turn in each repetition.
@@ -542,7 +586,9 @@ def main():
 Regenerate this page with `bench/performance/run.sh build` (about 15 minutes; `--quick` for a smoke
 run). Machine: {machine}; LAMMPS: {lmp_version}, Debian package, MPI ranks for LAMMPS threads;
 dem-sim: OpenMP threads, Release build, `-march=native`. N = {n}, {steps} steps per run, the best of
-{reps} interleaved repetitions (on a shared machine noise only ever adds time; both codes alike), from one relaxed configuration per packing fraction (KE/N < 1e-6)
+{reps} interleaved repetitions (on a shared machine noise only ever adds time; both codes alike; a
+repetition's one-thread runs of both codes pinned to one CPU, the CPUs in turn, as this VM's CPUs
+need not run at the same speed), from one relaxed configuration per packing fraction (KE/N < 1e-6)
 run from the same LAMMPS data file by both codes. Particle-steps per second (ps/s); "loop" excludes
 start-up as LAMMPS's Loop time does (dem-sim's includes the samples and the frame of the last step,
 not the final checkpoint written after the run, as LAMMPS's leaves out a write_restart), "process"
