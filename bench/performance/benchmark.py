@@ -326,10 +326,19 @@ def cpu_note(rows):
     for r in dry:
         where = f"phi {r['phi']} " if "phi" in r else ""
         cpus = sorted(r["by_cpu"])
-        parts.append(f"{where}rate {r['rate']:g}: dem-sim " +
-                     " / ".join(f"{r['by_cpu'][c][1]:.3g}" for c in cpus) + ", LAMMPS " +
-                     " / ".join(f"{r['by_cpu'][c][0]:.3g}" for c in cpus) + " ps/s, ratio " +
-                     " / ".join(f"{r['by_cpu'][c][1] / r['by_cpu'][c][0]:.2f}" for c in cpus))
+        part = (f"{where}rate {r['rate']:g}: dem-sim " +
+                " / ".join(f"{r['by_cpu'][c][1]:.3g}" for c in cpus) + ", LAMMPS " +
+                " / ".join(f"{r['by_cpu'][c][0]:.3g}" for c in cpus) + " ps/s, ratio " +
+                " / ".join(f"{r['by_cpu'][c][1] / r['by_cpu'][c][0]:.2f}" for c in cpus))
+        # Two threads against what the CPUs give one thread each, summed: where the CPUs differ in
+        # speed, this is the fair measure of what the second thread adds.
+        two = next((t for t in rows if t["threads"] == 2 and t["a"] == 0.0 and t["rate"] == r["rate"]
+                    and t.get("phi") == r.get("phi")), None)
+        if two and len(cpus) == 2:
+            ours = two["ours_loop"] / sum(r["by_cpu"][c][1] for c in cpus)
+            theirs = two["lmp_loop"] / sum(r["by_cpu"][c][0] for c in cpus)
+            part += f"; two threads {ours:.2f} of the two CPUs' one-thread rates summed (LAMMPS {theirs:.2f})"
+        parts.append(part)
     return (f"- one thread, dry, best on CPU {' / '.join(str(c) for c in sorted(dry[0]['by_cpu']))} (each "
             "repetition's one-thread runs, both codes', pinned to one CPU, the CPUs in turn): " + "; ".join(parts))
 
