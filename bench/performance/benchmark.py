@@ -240,11 +240,10 @@ def targets_section(rows, scaling, effect_rows):
             lines.append(note)
     if note := cpu_note(rows):
         lines.append(note)
-    effects = dict(effect_rows)
-    cohesive = next((v for k, v in effects.items() if k.startswith("cohesive")), None)
-    dry = effect_rows[0][1] if effect_rows else None
-    if cohesive and dry:
-        line = f"- cohesive (a = 1e-3) over dry, interleaved in every repetition: {cohesive / dry:.2f} (target >= 0.9)"
+    cohesive = next((over_dry for name, _, over_dry in effect_rows if name.startswith("cohesive")), None)
+    if cohesive:
+        line = (f"- cohesive (a = 1e-3) over dry, each run beside a dry one, median of the pairs: {cohesive:.2f} "
+                "(target >= 0.9)")
         if one and coh:
             line += f"; in the table above (also interleaved): {coh['ours_loop'] / one['ours_loop']:.2f}"
         lines.append(line)
@@ -496,28 +495,44 @@ def main():
         ("stress sampled every step", 1e-4, 0.0, ["--sample-interval", "1"]),
         ("stress sampled every 10 steps", 1e-4, 0.0, ["--sample-interval", "10"]),
     ]
+    # Each variant runs right after a dry reference run, on the same CPU: the pair saw the machine
+    # in nearly the same state, and its ratio is taken per pair, the median over the repetitions
+    # (a slow phase of this VM lasts tens of seconds and can take every reference run of a CPU).
     effects = {v[0]: [] for v in variants}
+    pair_ratios = {v[0]: [] for v in variants[1:]}
+    reference = variants[0]
     for repetition in range(reps):
-        for name, rate, a, extra in variants:
+        cpu = one_thread_cpu(repetition)
+        for name, rate, a, extra in variants[1:]:
+            dry = demsim(sim, data[0.80], reference[1], steps, 1, reference[2], work, reference[3], cpu)[0]
             binary = extra[1] if extra[:1] == ["binary"] else sim
             options = [] if extra[:1] == ["binary"] else extra
-            effects[name].append(demsim(binary, data[0.80], rate, steps, 1, a, work, options,
-                                        one_thread_cpu(repetition))[0])
-    effect_rows = [(name, n * steps / min(t)) for name, t in effects.items()]
-    for name, ps in effect_rows:
-        print(f"{name}: {ps:.3g} ps/s ({ps / effect_rows[0][1]:.2f} x dry)", flush=True)
+            t = demsim(binary, data[0.80], rate, steps, 1, a, work, options, cpu)[0]
+            effects[reference[0]].append(dry)
+            effects[name].append(t)
+            pair_ratios[name].append(dry / t)
+    effect_rows = [(name, n * steps / min(t), median(pair_ratios[name]) if name in pair_ratios else 1.0)
+                   for name, t in effects.items()]
+    for name, ps, over_dry in effect_rows:
+        print(f"{name}: {ps:.3g} ps/s ({over_dry:.2f} x dry)", flush=True)
 
     # Output cost: checkpoints and snapshot frames, per write and at the default cadences.
     out_steps = 4 * steps
-    plain = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, cpu=one_thread_cpu(k))[0]
-                for k in range(reps))
+    # A run without output, then one with 8 checkpoints and one with 8 frames, on one CPU in each
+    # repetition: the extra time over the run beside it, the median over the repetitions.
     every = out_steps // 8
-    ckpt = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, ["--checkpoint-interval", str(every)],
-                      one_thread_cpu(k))[0] for k in range(reps))
-    frames = min(demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, ["--frame-interval", str(every)],
-                        one_thread_cpu(k))[0] for k in range(reps))
-    per_ckpt = max(0.0, ckpt - plain) / 8
-    per_frame = max(0.0, frames - plain) / 8
+    plains, ckpt_extra, frame_extra = [], [], []
+    for k in range(reps):
+        cpu = one_thread_cpu(k)
+        plain_k = demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, cpu=cpu)[0]
+        ckpt_k = demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, ["--checkpoint-interval", str(every)], cpu)[0]
+        frames_k = demsim(sim, data[0.80], 1e-4, out_steps, 1, 0.0, work, ["--frame-interval", str(every)], cpu)[0]
+        plains.append(plain_k)
+        ckpt_extra.append(ckpt_k - plain_k)
+        frame_extra.append(frames_k - plain_k)
+    plain = min(plains)
+    per_ckpt = max(0.0, median(ckpt_extra)) / 8
+    per_frame = max(0.0, median(frame_extra)) / 8
     output = dict(plain=plain, steps=out_steps, per_ckpt=per_ckpt, per_frame=per_frame)
     print(f"checkpoint {1e3 * per_ckpt:.2f} ms each, frame {1e3 * per_frame:.2f} ms each", flush=True)
 
@@ -678,11 +693,12 @@ is the whole command. These machines are noisy: compare within a row.
                 "Each combination of effects (attraction, damping, friction, Lees-Edwards image terms, stress\n"
                 "sampling) is its own compiled kernel, chosen once at set-up. The dry scene runs the kernel without\n"
                 "attraction code (`NoCohesion` instantiation); the second row is a separate build that has no\n"
-                "attraction code at all. Best of the interleaved repetitions; ratio > 1 is faster than the dry\n"
-                "reference.\n\n"
+                "attraction code at all. In every repetition each variant runs right after a dry reference run on\n"
+                "the same CPU; \"over dry\" is the median over the repetitions of that pair's ratio (> 1: faster\n"
+                "than dry), ps/s the best run.\n\n"
                 "| scene | ps/s | over dry |\n|---|---|---|\n")
-        for name, ps in effect_rows:
-            f.write(f"| {name} | {ps:.3g} | {ps / effect_rows[0][1]:.2f} |\n")
+        for name, ps, over_dry in effect_rows:
+            f.write(f"| {name} | {ps:.3g} | {over_dry:.2f} |\n")
         default_wall = 600.0
         f.write(f"\n## Output cost (one thread, N = {n}, {output['steps']} steps)\n\n"
                 f"- one checkpoint (full state, springs, neighbour-list record, commit with fsync and rename): "
