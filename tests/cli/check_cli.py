@@ -187,13 +187,23 @@ def main():
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bench",
                                     "performance"))
     import benchmark
+    # One-thread rates by CPU (LAMMPS, dem-sim): CPU 1 at 0.8 of CPU 0's speed.
+    by_cpu = {0: (1e7, 5e7), 1: (0.8e7, 4e7)}
     rows = [dict(rate=1e-4, a=a, threads=t, lmp_loop=1e7 * t, ours_loop=5e7 * (1.2 if t == 2 else 1.0),
-                 lmp_wall=1.0, ours_wall=1.0, machine=1.0) for a in (0.0, 1e-3) for t in (1, 2)]
+                 lmp_wall=1.0, ours_wall=1.0, machine=1.0, by_cpu=by_cpu if t == 1 else {})
+            for a in (0.0, 1e-3) for t in (1, 2)]
     page = benchmark.given_file_page("own.data", 8192, rows, 2000, 5)
     check("shared one core" in page and "1.00 times" in page,
           "a benchmark page flags a case where two threads shared one core's vector units")
     page = benchmark.given_file_page("own.data", 8192, [dict(r, machine=1.95) for r in rows], 2000, 5)
     check("shared one core" not in page, "a benchmark page does not flag two whole cores")
+    # Two threads: 6e7 of dem-sim's 5e7 + 4e7 summed, LAMMPS's 2e7 of 1e7 + 0.8e7.
+    check("dem-sim 5e+07 / 4e+07" in page and "ratio 5.00 / 5.00" in page and
+          "two threads 0.67 of the two CPUs' one-thread rates summed (LAMMPS 1.11)" in page,
+          "a benchmark page gives each CPU's one-thread rates and two threads against their sum")
+    one_cpu = [dict(r, by_cpu={0: by_cpu[0]} if r["threads"] == 1 else {}) for r in rows]
+    check("best on CPU" not in benchmark.given_file_page("own.data", 8192, one_cpu, 2000, 5),
+          "a benchmark page on one CPU has no line comparing CPUs")
 
     # The machine probe: an unknown option is refused in one line that names it (its --memory
     # ladder itself is timing, which the benchmark page reports and no test asserts).
