@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config clang-format
   libhdf5-dev hdf5-tools libeigen3-dev libboost-program-options-dev libfftw3-dev
-  libgtest-dev libcairo2-dev
+  libgtest-dev libcairo2-dev nlohmann-json3-dev
   lammps
   python3-numpy python3-h5py python3-mdanalysis python3-matplotlib
   time

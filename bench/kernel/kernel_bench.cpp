@@ -14,9 +14,9 @@
 // and stores alone, without its arithmetic (loadsAlone): how much of the cost of a large system is
 // moving its data. A fourth line times the force evaluation tile by tile, each tile evaluated 4
 // times in a row (the best case of temporal blocking: the data of a tile in cache).
-#include "libdem/contact/pair_kernel.hpp"
-#include "libdem/io/lammps_data.hpp"
-#include "libdem/sim/simulation.hpp"
+#include "libdem/engine/contact/pair_kernel.hpp"
+#include "libdem/format/lammps_data.hpp"
+#include "libdem/engine/sim/simulation.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,6 +1,6 @@
 #pragma once
 // Text tables of a stored frame, for interoperability with spreadsheets, numpy and other codes.
-#include "libdem/io/run_file.hpp"
+#include "libdem/format/run_file.hpp"
 
 #include <ostream>
 

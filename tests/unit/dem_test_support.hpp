@@ -1,10 +1,10 @@
 #pragma once
 // Small builders shared by the unit tests: explicit disk sets and simulations around them.
 // Units d0 = m0 = kn = 1; a disk of diameter d has mass d^2 unless a mass is given.
-#include "libdem/box/lees_edwards_box.hpp"
-#include "libdem/params/model_parameters.hpp"
-#include "libdem/sim/simulation.hpp"
-#include "libdem/state/particles.hpp"
+#include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/model_parameters.hpp"
+#include "libdem/engine/sim/simulation.hpp"
+#include "libdem/core/particles.hpp"
 
 #include <omp.h>
 

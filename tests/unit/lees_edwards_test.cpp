@@ -2,8 +2,8 @@
 // contacts across the sliding y boundary inside a running simulation.
 #include "dem_test_support.hpp"
 
-#include "libdem/box/lees_edwards_box.hpp"
-#include "libdem/sim/simulation.hpp"
+#include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/engine/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The sizing helpers for tables a list build rewrites: growth happens at once with headroom and
 // without copying, and a buffer sized ahead keeps its contents and its size.
-#include "libdem/state/overwrite_buffer.hpp"
+#include "libdem/engine/neighbor/overwrite_buffer.hpp"
 
 #include <gtest/gtest.h>
 

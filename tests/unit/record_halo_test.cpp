@@ -4,10 +4,10 @@
 // it was. Played here by one thread for a team of three, each thread's part in turn.
 #include "dem_test_support.hpp"
 
-#include "libdem/contact/force_field.hpp"
-#include "libdem/neighbor/neighbor_list.hpp"
-#include "libdem/parallel/record_halo.hpp"
-#include "libdem/prepare/preparation.hpp"
+#include "libdem/engine/contact/force_field.hpp"
+#include "libdem/engine/neighbor/neighbor_list.hpp"
+#include "libdem/engine/parallel/record_halo.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 

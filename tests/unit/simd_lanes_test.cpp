@@ -1,5 +1,5 @@
 // The lane helpers the pair kernel relies on for exact bits (simd/lanes.hpp).
-#include "libdem/simd/lanes.hpp"
+#include "libdem/engine/simd/lanes.hpp"
 
 #include <gtest/gtest.h>
 

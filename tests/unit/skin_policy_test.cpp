@@ -5,9 +5,9 @@
 // continues.
 #include "dem_test_support.hpp"
 
-#include "libdem/io/run_file.hpp"
-#include "libdem/neighbor/skin_policy.hpp"
-#include "libdem/prepare/preparation.hpp"
+#include "libdem/format/run_file.hpp"
+#include "libdem/engine/neighbor/skin_policy.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 // constant: |v_t| = r_i w_i + r_j w_j.
 #include "dem_test_support.hpp"
 
-#include "libdem/observe/observables.hpp"
-#include "libdem/sim/simulation.hpp"
+#include "libdem/engine/observe/observables.hpp"
+#include "libdem/engine/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,8 +5,8 @@
 // state stops it with step()'s diagnosis.
 #include "dem_test_support.hpp"
 
-#include "libdem/parallel/team.hpp"
-#include "libdem/prepare/preparation.hpp"
+#include "libdem/engine/parallel/team.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

@@ -1,7 +1,7 @@
 // dem-export: one stored frame as text (CSV or a LAMMPS data file).
 #include "libanalysis/export/frame_table.hpp"
-#include "libdem/io/lammps_data.hpp"
-#include "libdem/io/run_file.hpp"
+#include "libdem/format/lammps_data.hpp"
+#include "libdem/format/run_file.hpp"
 
 #include <boost/program_options.hpp>
 

@@ -1,5 +1,5 @@
 // dem-log: the event history of a run file, as text or JSON.
-#include "libdem/io/run_file.hpp"
+#include "libdem/format/run_file.hpp"
 
 #include <boost/program_options.hpp>
 

@@ -2,7 +2,7 @@
 // line.
 #include "progress.hpp"
 
-#include "libdem/sim/run_protocol.hpp"
+#include "libdem/protocol/run_protocol.hpp"
 
 #include <boost/program_options.hpp>
 

@@ -1,0 +1,241 @@
+#include "libdem/engine/observe/observables.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <utility>
+
+namespace dem {
+namespace {
+
+int sign(double v) {
+    return (v > 0.0) - (v < 0.0);
+}
+
+} // namespace
+
+int defaultProfileBins(double ly) {
+    return std::max(1, static_cast<int>(std::floor(ly / 2.0)));
+}
+
+Observables measure(const Particles& p, const LeesEdwardsBox& box, const NeighborList& list,
+                    const ParticleVirials& virials, const FlowProfile& profile,
+                    const std::uint32_t* visit) {
+    auto at = [visit](std::size_t m) -> std::size_t { return visit ? visit[m] : m; };
+    const std::size_t n = p.size();
+    const double inv_area = 1.0 / box.area();
+    Observables o;
+    o.strain = box.strain();
+
+    // Virial parts: the full list counts each pair twice.
+    // The sums run in local variables, which nothing else can alias: kept in registers, not
+    // stored and reloaded per particle (the same additions in the same order).
+    std::size_t contacts = 0;
+    double sum_xx[kVirialPartCount] = {}, sum_yy[kVirialPartCount] = {};
+    double sum_xy[kVirialPartCount] = {}, sum_yx[kVirialPartCount] = {};
+    for (std::size_t m = 0; m < n; ++m) {
+        const VirialAccumulator& a = virials[at(m)];
+        for (int k = 0; k < kVirialPartCount; ++k) {
+            sum_xx[k] += a.xx[k];
+            sum_yy[k] += a.yy[k];
+            sum_xy[k] += a.xy[k];
+            sum_yx[k] += a.yx[k];
+        }
+        contacts += static_cast<std::size_t>(a.contacts);
+    }
+    for (int k = 0; k < kVirialPartCount; ++k) {
+        o.part[k].xx = sum_xx[k];
+        o.part[k].yy = sum_yy[k];
+        o.part[k].xy = sum_xy[k];
+        o.part[k].yx = sum_yx[k];
+    }
+    for (auto& s : o.part) {
+        s.xx *= -0.5 * inv_area;
+        s.yy *= -0.5 * inv_area;
+        s.xy *= -0.5 * inv_area;
+        s.yx *= -0.5 * inv_area;
+    }
+
+    // Local mean flow V_x(y), mass weighted per bin.
+    const int bins = std::max(1, profile.bins);
+    std::vector<double> bin_mass(bins, 0.0), bin_momentum(bins, 0.0);
+    auto binOf = [&](double y) {
+        return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / box.ly() * bins)), 0,
+                          bins - 1);
+    };
+    for (std::size_t m = 0; m < n; ++m) {
+        const std::size_t i = at(m);
+        const int b = binOf(p.y[i]);
+        bin_mass[b] += p.mass[i];
+        bin_momentum[b] += p.mass[i] * p.vx[i];
+    }
+    double spin_sum = 0.0, torque_sq = 0.0;
+    double kinetic_xx = 0.0, kinetic_yy = 0.0, kinetic_xy = 0.0;
+    double kinetic_energy = 0.0, fluctuating_energy = 0.0, rotational_energy = 0.0;
+    for (std::size_t visited = 0; visited < n; ++visited) {
+        const std::size_t i = at(visited);
+        const int b = binOf(p.y[i]);
+        const double dvx = p.vx[i] - bin_momentum[b] / bin_mass[b];
+        const double dvy = p.vy[i];
+        const double m = p.mass[i];
+        kinetic_xx += m * dvx * dvx;
+        kinetic_yy += m * dvy * dvy;
+        kinetic_xy += m * dvx * dvy;
+        kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+        fluctuating_energy += 0.5 * m * (dvx * dvx + dvy * dvy);
+        rotational_energy += 0.5 * diskInertia(m, p.radius[i]) * p.omega[i] * p.omega[i];
+        spin_sum += p.omega[i];
+        torque_sq += p.torque[i] * p.torque[i];
+    }
+    o.kinetic.xx = kinetic_xx;
+    o.kinetic.yy = kinetic_yy;
+    o.kinetic.xy = kinetic_xy;
+    o.kinetic_energy = kinetic_energy;
+    o.fluctuating_kinetic_energy = fluctuating_energy;
+    o.rotational_energy = rotational_energy;
+    o.kinetic.xx *= -inv_area;
+    o.kinetic.yy *= -inv_area;
+    o.kinetic.xy *= -inv_area;
+    o.kinetic.yx = o.kinetic.xy;
+
+    o.total = o.kinetic;
+    for (const auto& s : o.part) {
+        o.total.xx += s.xx;
+        o.total.yy += s.yy;
+        o.total.xy += s.xy;
+        o.total.yx += s.yx;
+    }
+
+    const double nd = static_cast<double>(n);
+    o.coordination = static_cast<double>(contacts) / nd;
+    o.torque_rms = std::sqrt(torque_sq / nd);
+    o.mean_spin_ratio = box.shearRate() != 0.0 ? (spin_sum / nd) / (-0.5 * box.shearRate())
+                                               : std::numeric_limits<double>::quiet_NaN();
+
+    // C_tau and the largest overlap: one more pass over the contacts, only on sample steps, in
+    // parallel and in any order: the sign sum is an integer and the largest overlap a maximum,
+    // with ties broken by the pair's ids, so the result is the same for every thread count.
+    struct Overlaps {
+        long long sign_sum = 0;
+        double max_overlap = 0.0;
+        double max_fraction = 0.0;
+        std::int64_t id_i = -1, id_j = -1;
+        void take(double overlap, double fraction, std::int64_t i, std::int64_t j) {
+            max_overlap = std::max(max_overlap, overlap);
+            if (fraction > max_fraction || (fraction == max_fraction && id_i >= 0 &&
+                                            std::pair(i, j) < std::pair(id_i, id_j))) {
+                max_fraction = fraction;
+                id_i = i;
+                id_j = j;
+            }
+        }
+        void merge(const Overlaps& o) {
+            sign_sum += o.sign_sum;
+            max_overlap = std::max(max_overlap, o.max_overlap);
+            if (o.id_i >= 0) take(o.max_overlap, o.max_fraction, o.id_i, o.id_j);
+        }
+    };
+    Overlaps all;
+#pragma omp parallel
+    {
+        Overlaps mine;
+#pragma omp for schedule(static) nowait
+        for (std::size_t i = 0; i < n; ++i) {
+            // Slots beyond the reachable ones hold no interacting pair, let alone a contact.
+            const NeighborList::Row row = list.interactingRow(i);
+            const int sign_i = sign(p.torque[i]);
+            for (std::uint32_t s_ = 0; s_ < row.count; ++s_) {
+                const std::uint32_t j = list.neighbor(row.entry(s_));
+                const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
+                const double rsq = s.dx * s.dx + s.dy * s.dy;
+                const double radsum = p.radius[i] + p.radius[j];
+                const bool touching = rsq < radsum * radsum;
+                mine.sign_sum += touching ? sign_i * sign(p.torque[j]) : 0; // no branch
+                // The square root and division only for a contact that may reach (or tie) the
+                // largest overlap or fraction so far: r <= max(d - overlap, d (1 - fraction)),
+                // widened far beyond rounding, so that no pair that take() would keep is left
+                // out (the bits do not change; a sampled step with every contact through take()
+                // spent a quarter of its time here).
+                const double reach =
+                    std::max(radsum - mine.max_overlap, radsum * (1.0 - mine.max_fraction)) *
+                    (1.0 + 1e-9);
+                if (touching & (rsq <= reach * reach)) {
+                    const double overlap = radsum - std::sqrt(rsq);
+                    mine.take(overlap, overlap / radsum, p.id[i], p.id[j]);
+                }
+            }
+        }
+#pragma omp critical
+        all.merge(mine);
+    }
+    const long long sign_sum = all.sign_sum;
+    const double max_overlap = all.max_overlap;
+    if (all.id_i >= 0 && all.max_fraction > 0.0) {
+        o.max_overlap_fraction = all.max_fraction;
+        o.max_overlap_id_i = all.id_i;
+        o.max_overlap_id_j = all.id_j;
+    }
+    o.torque_sign_correlation = contacts > 0
+                                    ? static_cast<double>(sign_sum) / static_cast<double>(contacts)
+                                    : std::numeric_limits<double>::quiet_NaN();
+    o.max_overlap = max_overlap;
+    return o;
+}
+
+std::vector<double> particlePressure(const Particles& p, const ParticleVirials& virials) {
+    std::vector<double> out(p.size());
+    constexpr int rep = static_cast<int>(VirialPart::Repulsive);
+    constexpr int att = static_cast<int>(VirialPart::Attractive);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const VirialAccumulator& a = virials[i];
+        const double d = 2.0 * p.radius[i];
+        const double trace = (a.xx[rep] + a.yy[rep]) + (a.xx[att] + a.yy[att]);
+        out[i] = trace / (std::numbers::pi * d * d);
+    }
+    return out;
+}
+
+const std::vector<std::string>& observableNames() {
+    static const std::vector<std::string> names = {"strain",
+                                                   "shear_stress",
+                                                   "shear_stress_repulsive",
+                                                   "shear_stress_attractive",
+                                                   "shear_stress_dissipative",
+                                                   "shear_stress_tangential",
+                                                   "shear_stress_kinetic",
+                                                   "pressure",
+                                                   "pressure_repulsive",
+                                                   "pressure_attractive",
+                                                   "pressure_dissipative",
+                                                   "pressure_tangential",
+                                                   "pressure_kinetic",
+                                                   "normal_stress_difference",
+                                                   "coordination",
+                                                   "torque_rms",
+                                                   "mean_spin_ratio",
+                                                   "torque_sign_correlation",
+                                                   "kinetic_energy",
+                                                   "fluctuating_kinetic_energy",
+                                                   "rotational_energy",
+                                                   "max_overlap"};
+    return names;
+}
+
+std::vector<double> flatten(const Observables& o) {
+    std::vector<double> v = {o.strain, o.total.xy};
+    for (const auto& s : o.part)
+        v.push_back(s.xy);
+    v.push_back(o.kinetic.xy);
+    v.push_back(o.total.pressure());
+    for (const auto& s : o.part)
+        v.push_back(s.pressure());
+    v.push_back(o.kinetic.pressure());
+    v.push_back(o.total.xx - o.total.yy);
+    v.insert(v.end(),
+             {o.coordination, o.torque_rms, o.mean_spin_ratio, o.torque_sign_correlation,
+              o.kinetic_energy, o.fluctuating_kinetic_energy, o.rotational_energy, o.max_overlap});
+    return v;
+}
+
+} // namespace dem

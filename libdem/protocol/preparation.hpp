@@ -1,0 +1,52 @@
+#pragma once
+// The paper's preparation protocol: random placement at packing fraction phi in a square box, then
+// relaxation of the purely repulsive system (attraction off, friction and normal damping as in the
+// run) by damped dynamics with an extra viscous force -drag v (LAMMPS fix viscous), until the
+// kinetic energy per particle sum m v^2 / 2N falls below the threshold (paper: 1e-8 kn d0^2).
+#include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/engine/neighbor/neighbor_list.hpp"
+#include "libdem/core/model_parameters.hpp"
+#include "libdem/core/particles.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace dem {
+
+struct PreparationSettings {
+    int n = 8192;
+    double phi = 0.80;
+    double diameter_ratio = 1.4; ///< large/small diameter; 50:50 mixture, m proportional to d^2
+    std::uint64_t seed = 1;
+    double ke_threshold = 1e-8; ///< per particle [kn d0^2]
+    double drag = 0.5;          ///< [m0 sqrt(kn/m0)]
+    std::int64_t max_steps = 2000000;
+    double skin = 0.3;
+    double dt = 2.5e-3;
+};
+
+struct PreparedState {
+    Particles particles;
+    double box_length = 0.0;
+    std::vector<ContactRecord> history; ///< springs of the relaxed contacts, kept for the shear run
+    std::int64_t relaxation_steps = 0;
+    double kinetic_energy_per_particle = 0.0;
+};
+
+/// Square box side for N disks of the 50:50 mixture at packing fraction phi.
+double boxLengthFor(int n, double phi, double diameter_ratio);
+
+/// Random, uniform placement (ids 1..N, the first floor(N/2) small), zero velocities.
+Particles placeRandomly(int n, double box_length, double diameter_ratio, std::uint64_t seed);
+
+/// Placement followed by relaxation; `progress(step, ke_per_particle)` is called now and then.
+/// The relaxed disks are renumbered 1..N in spatial (boustrophedon cell) order.
+/// Relaxed means sum m v^2 / 2N below the threshold while falling (placement starts at rest, where
+/// it is small before anything has moved), or exactly zero. Throws std::runtime_error when
+/// max_steps pass without reaching the threshold. Velocities and spins are zeroed at the end, so
+/// shear starts from rest.
+PreparedState prepare(const PreparationSettings& s, const ContactParameters& contact,
+                      const std::function<void(std::int64_t, double)>& progress = {});
+
+} // namespace dem
