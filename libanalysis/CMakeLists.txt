@@ -1,2 +1,3 @@
-add_library(analysis export/frame_table.cpp)
-target_link_libraries(analysis PUBLIC dem)
+# Offline analysis of stored run files: links the format alone, never the engine.
+add_library(dem_analysis export/frame_table.cpp stats/window_average.cpp)
+target_link_libraries(dem_analysis PUBLIC dem_format)

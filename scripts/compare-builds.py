@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Do two builds of dem2d write the same bits? The check every refactor must pass.
 
 Runs a set of scenes (dry, cohesive, frictionless, two threads, a large adaptive-skin system, a
@@ -73,13 +73,24 @@ def produce(build, workdir, quick):
     return files, texts
 
 
+def as_floats(value):
+    """A parsed JSON value with every number a float (0 and 0.0 are the same value)."""
+    if isinstance(value, dict):
+        return {k: as_floats(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [as_floats(v) for v in value]
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    return value
+
+
 def without_wall_clock(text):
-    """dem-log --json output with the wall-clock values blanked."""
+    """dem-log --json output as values, in key order, with the wall-clock values left out."""
     import json
     events = json.loads(text)
     for e in events:
         e.pop("wall_clock", None)
-    return json.dumps(events, sort_keys=True)
+    return json.dumps(as_floats(events))
 
 
 def same_event_details(old, new):
@@ -91,7 +102,7 @@ def same_event_details(old, new):
     if len(do) != len(dn):
         return False
     for x, y in zip(do, dn):
-        x, y = json.loads(x.decode() or "{}"), json.loads(y.decode() or "{}")
+        x, y = as_floats(json.loads(x.decode() or "{}")), as_floats(json.loads(y.decode() or "{}"))
         if json.dumps(x) != json.dumps(y):
             print(f"  event detail {x} != {y}")
             return False

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(dem-unit-tests ${unit_sources})
-target_link_libraries(dem-unit-tests PRIVATE dem analysis GTest::gtest GTest::gtest_main)
+target_link_libraries(dem-unit-tests PRIVATE dem_protocol dem_analysis GTest::gtest GTest::gtest_main)
 target_compile_definitions(dem-unit-tests PRIVATE
   DEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   DEM_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")

@@ -1,6 +1,15 @@
-add_executable(dem-sim dem-sim/main.cpp dem-sim/progress.cpp)
-target_link_libraries(dem-sim PRIVATE dem Boost::program_options)
+# The dem-* programs, each a thin shell on the shared front end (common/tool.hpp).
+add_library(dem_tool STATIC common/tool.cpp)
+target_include_directories(dem_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_tool PUBLIC dem_core Boost::program_options)
+
+# File tools: the format and the analysis alone.
 add_executable(dem-export dem-export/main.cpp)
-target_link_libraries(dem-export PRIVATE dem analysis Boost::program_options)
+target_link_libraries(dem-export PRIVATE dem_tool dem_analysis)
 add_executable(dem-log dem-log/main.cpp)
-target_link_libraries(dem-log PRIVATE dem Boost::program_options)
+target_link_libraries(dem-log PRIVATE dem_tool dem_format)
+
+if(DEM_ENGINE)
+  add_executable(dem-sim dem-sim/main.cpp dem-sim/progress.cpp)
+  target_link_libraries(dem-sim PRIVATE dem_tool dem_protocol dem_analysis)
+endif()

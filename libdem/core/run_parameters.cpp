@@ -6,6 +6,11 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+
+#include <boost/program_options.hpp>
+#include <sstream>
+#include <stdexcept>
 
 namespace dem {
 namespace {
@@ -29,16 +34,6 @@ std::int64_t RunParameters::targetStepFrom(std::int64_t step, double accumulated
     if (remaining <= 0.0) return step;
     return step +
            static_cast<std::int64_t>(std::ceil(remaining / (std::fabs(shear_rate) * dt) - 1e-9));
-}
-
-ChangeRule changeRule(const std::string& key) {
-    static const char* const recorded[] = {"shear-rate", "attraction", "kn", "kt", "mu", "gamma-n"};
-    static const char* const fixed[] = {"N", "phi", "diameter-ratio", "seed", "from-lammps", "dt"};
-    for (const char* k : recorded)
-        if (key == k) return ChangeRule::Recorded;
-    for (const char* k : fixed)
-        if (key == k) return ChangeRule::Fixed;
-    return ChangeRule::Free;
 }
 
 void RunParameters::validate() const {
@@ -78,16 +73,13 @@ void RunParameters::validate() const {
     if (seed > static_cast<std::uint64_t>(INT64_MAX))
         bad("seed", static_cast<double>(seed), "must be < 2^63");
     if (out.empty()) throw std::invalid_argument("out: an output file name is required");
+    if (from_lammps.find_first_of("#\n\r") != std::string::npos)
+        throw std::invalid_argument("from-lammps = " + from_lammps +
+                                    ": a path with '#' or a line break cannot be stored in the "
+                                    "run's parameter text (rename the file)");
 }
 
 namespace {
-
-/// One physics key: how to read it from and write it into RunParameters.
-struct KeyBinding {
-    const char* name;
-    std::function<ParameterValue(const RunParameters&)> get;
-    std::function<void(RunParameters&, const ParameterValue&)> set;
-};
 
 template <class T> T as(const ParameterValue& v, const char* key) {
     if constexpr (std::is_same_v<T, double>) {
@@ -97,96 +89,170 @@ template <class T> T as(const ParameterValue& v, const char* key) {
     throw std::invalid_argument(std::string(key) + ": stored value has the wrong type");
 }
 
-/// A key stored as `Stored` (int64, double or string) whose field `access(p)` returns.
-template <class Stored, class Access> KeyBinding key(const char* name, Access access) {
+using I = std::int64_t;
+using S = std::string;
+constexpr ChangeRule kFree = ChangeRule::Free, kRecorded = ChangeRule::Recorded,
+                     kFixed = ChangeRule::Fixed;
+constexpr KeyScope kStored = KeyScope::Stored, kInvocation = KeyScope::Invocation;
+
+/// A row for a key stored as `Stored` (int64, double or string) in the field `access(p)` returns.
+template <class Stored, class Access>
+ParameterSpec key(const char* name, const char* default_text, const char* unit,
+                  const char* meaning, ChangeRule rule, KeyScope scope, Access access) {
     return {name,
+            default_text,
+            unit,
+            meaning,
+            rule,
+            scope,
             [access](const RunParameters& p) -> ParameterValue {
                 return static_cast<Stored>(access(const_cast<RunParameters&>(p)));
             },
             [access, name](RunParameters& p, const ParameterValue& v) {
                 auto& field = access(p);
                 field = static_cast<std::remove_reference_t<decltype(field)>>(as<Stored>(v, name));
-            }};
-}
-
-using I = std::int64_t;
-using S = std::string;
-
-// The single list of physics keys, in file order.
-const std::vector<KeyBinding>& bindings() {
-    static const std::vector<KeyBinding> table = {
-        key<I>(
-            "N", [](RunParameters & p) -> auto& { return p.n; }),
-        key<double>(
-            "phi", [](RunParameters & p) -> auto& { return p.phi; }),
-        key<double>(
-            "diameter-ratio", [](RunParameters & p) -> auto& { return p.diameter_ratio; }),
-        key<I>(
-            "seed", [](RunParameters & p) -> auto& { return p.seed; }),
-        key<double>(
-            "relax-ke", [](RunParameters & p) -> auto& { return p.relax_ke; }),
-        key<double>(
-            "relax-drag", [](RunParameters & p) -> auto& { return p.relax_drag; }),
-        key<I>(
-            "relax-max-steps", [](RunParameters & p) -> auto& { return p.relax_max_steps; }),
-        key<S>(
-            "from-lammps", [](RunParameters & p) -> auto& { return p.from_lammps; }),
-        key<double>(
-            "kn", [](RunParameters & p) -> auto& { return p.contact.kn; }),
-        key<double>(
-            "kt", [](RunParameters & p) -> auto& { return p.contact.kt; }),
-        key<double>(
-            "mu", [](RunParameters & p) -> auto& { return p.contact.mu; }),
-        key<double>(
-            "gamma-n", [](RunParameters & p) -> auto& { return p.contact.gamma_n; }),
-        key<double>(
-            "attraction", [](RunParameters & p) -> auto& { return p.contact.attraction; }),
-        key<double>(
-            "shear-rate", [](RunParameters & p) -> auto& { return p.shear_rate; }),
-        key<double>(
-            "strain", [](RunParameters & p) -> auto& { return p.strain; }),
-        key<I>(
-            "steps", [](RunParameters & p) -> auto& { return p.steps; }),
-        key<double>(
-            "dt", [](RunParameters & p) -> auto& { return p.dt; }),
-        key<double>(
-            "skin", [](RunParameters & p) -> auto& { return p.skin; }),
-        key<double>(
-            "overlap-guard", [](RunParameters & p) -> auto& { return p.overlap_guard; }),
-        key<I>(
-            "sample-interval", [](RunParameters & p) -> auto& { return p.sample_interval; }),
-        key<I>(
-            "frame-interval", [](RunParameters & p) -> auto& { return p.frame_interval; }),
-        key<double>(
-            "window-start", [](RunParameters & p) -> auto& { return p.window_start; }),
-        key<double>(
-            "window-end", [](RunParameters & p) -> auto& { return p.window_end; }),
-        key<I>(
-            "profile-bins", [](RunParameters & p) -> auto& { return p.profile_bins; }),
-        key<I>(
-            "checkpoint-interval",
-            [](RunParameters & p) -> auto& { return p.checkpoint_interval; }),
-        key<double>(
-            "checkpoint-strain", [](RunParameters & p) -> auto& { return p.checkpoint_strain; }),
-        key<double>(
-            "checkpoint-wall", [](RunParameters & p) -> auto& { return p.checkpoint_wall; }),
-    };
-    return table;
+            },
+            ParameterValue(Stored{}).index()};
 }
 
 } // namespace
 
+const std::vector<ParameterSpec>& parameterTable() {
+    // The stored keys' order is the order of /parameters and of the checkpoints' text: append new
+    // keys at the end of their scope (a file's text is read by key, but its bytes follow this).
+    static const std::vector<ParameterSpec> table = {
+        key<I>("N", "8192", "-",
+               "disks, a 50:50 mixture of diameters d0 and diameter-ratio d0, mass proportional "
+               "to area",
+               kFixed, kStored, [](RunParameters& p) -> auto& { return p.n; }),
+        key<double>("phi", "0.80", "-", "packing fraction of the prepared square box", kFixed,
+                    kStored, [](RunParameters& p) -> auto& { return p.phi; }),
+        key<double>("diameter-ratio", "1.4", "-", "large/small diameter", kFixed, kStored,
+                    [](RunParameters& p) -> auto& { return p.diameter_ratio; }),
+        key<I>("seed", "1", "-", "random placement seed", kFixed, kStored, [](RunParameters& p) -> auto& { return p.seed; }),
+        key<double>("relax-ke", "1e-8", "kn d0^2",
+                    "the preparation ends when the kinetic energy per particle sum m v^2 / 2N "
+                    "falls below this",
+                    kFree, kStored, [](RunParameters& p) -> auto& { return p.relax_ke; }),
+        key<double>("relax-drag", "0.5", "m0 sqrt(kn/m0)",
+                    "viscous drag -relax-drag v during the preparation (LAMMPS fix viscous)", kFree,
+                    kStored, [](RunParameters& p) -> auto& { return p.relax_drag; }),
+        key<I>("relax-max-steps", "2000000", "steps",
+               "the preparation gives up after this many steps", kFree, kStored,
+               [](RunParameters& p) -> auto& { return p.relax_max_steps; }),
+        key<S>("from-lammps", "", "path",
+               "start from this LAMMPS data file (atom_style sphere) instead of preparing", kFixed,
+               kStored, [](RunParameters& p) -> auto& { return p.from_lammps; }),
+        key<double>("kn", "1", "kn", "normal spring constant", kRecorded, kStored,
+                    [](RunParameters& p) -> auto& { return p.contact.kn; }),
+        key<double>("kt", "1", "kn", "tangential spring constant", kRecorded, kStored,
+                    [](RunParameters& p) -> auto& { return p.contact.kt; }),
+        key<double>("mu", "1", "-", "interparticle friction coefficient mu_p", kRecorded, kStored,
+                    [](RunParameters& p) -> auto& { return p.contact.mu; }),
+        key<double>("gamma-n", "1", "sqrt(kn/m0)", "normal damping rate, eta_n = m_red gamma_n",
+                    kRecorded, kStored, [](RunParameters& p) -> auto& { return p.contact.gamma_n; }),
+        key<double>("attraction", "0", "-",
+                    "a: attraction range and depth, f_c = a kn d0 (paper: 1e-5, 1e-4, 1e-3)",
+                    kRecorded, kStored, [](RunParameters& p) -> auto& { return p.contact.attraction; }),
+        key<double>("shear-rate", "1e-4", "sqrt(kn/m0)",
+                    "imposed shear rate (flow along x, gradient along y)", kRecorded, kStored,
+                    [](RunParameters& p) -> auto& { return p.shear_rate; }),
+        key<double>("strain", "10", "-", "target accumulated strain of the shear run", kFree,
+                    kStored, [](RunParameters& p) -> auto& { return p.strain; }),
+        key<I>("steps", "-1", "steps",
+               "target shear steps, a total for the run; -1 derives them from strain", kFree,
+               kStored, [](RunParameters& p) -> auto& { return p.steps; }),
+        key<double>("dt", "2.5e-3", "sqrt(m0/kn)", "time step", kFixed, kStored, [](RunParameters& p) -> auto& { return p.dt; }),
+        key<double>("skin", "0.3", "d0",
+                    "Verlet skin, measured in the frame that shears with the box; changes the "
+                    "cost, the result only to round-off. From 32768 disks on, the largest skin: "
+                    "each list's skin follows how long the last list lived",
+                    kFree, kStored, [](RunParameters& p) -> auto& { return p.skin; }),
+        key<double>("overlap-guard", "0.6", "-",
+                    "stop when a sampled overlap exceeds this fraction of d_ij; 0: off", kFree,
+                    kStored, [](RunParameters& p) -> auto& { return p.overlap_guard; }),
+        key<I>("sample-interval", "1000", "steps", "steps between observable samples", kFree,
+               kStored, [](RunParameters& p) -> auto& { return p.sample_interval; }),
+        key<I>("frame-interval", "0", "steps",
+               "steps between snapshot frames; 0: the first and last only", kFree, kStored,
+               [](RunParameters& p) -> auto& { return p.frame_interval; }),
+        key<double>("window-start", "8", "-", "start of the strain window of the averages", kFree,
+                    kStored, [](RunParameters& p) -> auto& { return p.window_start; }),
+        key<double>("window-end", "10", "-", "end of the strain window of the averages", kFree,
+                    kStored, [](RunParameters& p) -> auto& { return p.window_end; }),
+        key<I>("profile-bins", "0", "-",
+               "bins of the mean-flow profile V_x(y) for the kinetic stress; 0: about 2 d0 wide",
+               kFree, kStored, [](RunParameters& p) -> auto& { return p.profile_bins; }),
+        key<I>("checkpoint-interval", "0", "steps", "steps between checkpoints; 0: off", kFree,
+               kStored, [](RunParameters& p) -> auto& { return p.checkpoint_interval; }),
+        key<double>("checkpoint-strain", "0", "-", "strain between checkpoints; 0: off", kFree,
+                    kStored, [](RunParameters& p) -> auto& { return p.checkpoint_strain; }),
+        key<double>("checkpoint-wall", "600", "s", "wall-clock seconds between checkpoints; 0: off",
+                    kFree, kStored, [](RunParameters& p) -> auto& { return p.checkpoint_wall; }),
+        key<I>("threads", "1", "-", "OpenMP threads (results are bitwise independent of it)",
+               kFree, kInvocation, [](RunParameters& p) -> auto& { return p.threads; }),
+        key<S>("out", "run.h5", "path",
+               "output run file; an existing one is never replaced unless --overwrite is given",
+               kFree, kInvocation, [](RunParameters& p) -> auto& { return p.out; }),
+    };
+    return table;
+}
+
+RunParameters::RunParameters() {
+    for (const ParameterSpec& spec : parameterTable())
+        spec.set(*this, parseValue(spec, spec.default_text));
+}
+
+const ParameterSpec& parameterSpec(const std::string& name) {
+    for (const ParameterSpec& spec : parameterTable())
+        if (name == spec.name) return spec;
+    throw std::invalid_argument("unknown parameter '" + name + "'");
+}
+
+ChangeRule changeRule(const std::string& key) {
+    return parameterSpec(key).rule;
+}
+
+ParameterValue parseValue(const ParameterSpec& spec, const std::string& text) {
+    std::size_t used = 0;
+    try {
+        switch (spec.type) {
+        case 0: {
+            const long long v = std::stoll(text, &used);
+            if (used == text.size()) return static_cast<std::int64_t>(v);
+            break;
+        }
+        case 1: {
+            const double v = std::stod(text, &used);
+            if (used == text.size()) return v;
+            break;
+        }
+        default:
+            return text;
+        }
+    } catch (const std::exception&) {
+    }
+    throw std::invalid_argument(std::string(spec.name) + ": '" + text + "' is not " +
+                                (spec.type == 0 ? "an integer" : "a number"));
+}
+
 std::vector<NamedParameter> physicsParameters(const RunParameters& p) {
     std::vector<NamedParameter> out;
-    for (const KeyBinding& b : bindings())
-        out.push_back({b.name, b.get(p)});
+    for (const ParameterSpec& spec : parameterTable())
+        if (spec.scope == KeyScope::Stored) out.push_back({spec.name, spec.get(p)});
     return out;
 }
 
 void setParameter(RunParameters& p, const NamedParameter& value) {
-    for (const KeyBinding& b : bindings())
-        if (value.name == b.name) return b.set(p, value.value);
-    throw std::invalid_argument("unknown parameter '" + value.name + "'");
+    parameterSpec(value.name).set(p, value.value);
+}
+
+bool samePhysics(const RunParameters& a, const RunParameters& b) {
+    for (const ParameterSpec& spec : parameterTable())
+        if (spec.scope == KeyScope::Stored && spec.rule != ChangeRule::Free &&
+            spec.get(a) != spec.get(b))
+            return false;
+    return true;
 }
 
 std::string formatValue(const ParameterValue& v) {
@@ -194,6 +260,32 @@ std::string formatValue(const ParameterValue& v) {
     s.precision(17);
     std::visit([&](const auto& x) { s << x; }, v);
     return s.str();
+}
+
+namespace po = boost::program_options;
+
+po::options_description parameterOptions(const std::string& caption, KeyScope scope) {
+    po::options_description o(caption);
+    for (const ParameterSpec& spec : parameterTable()) {
+        if (spec.scope != scope) continue;
+        const std::string help = std::string(spec.meaning) + " [" + spec.unit + "]";
+        o.add_options()(spec.name,
+                        po::value<std::string>()->default_value(spec.default_text)->value_name(
+                            spec.type == 2 ? "TEXT" : "NUMBER"),
+                        help.c_str());
+    }
+    return o;
+}
+
+std::vector<std::string> applyOptions(RunParameters& p, const po::variables_map& vm) {
+    std::vector<std::string> set;
+    for (const ParameterSpec& spec : parameterTable()) {
+        auto it = vm.find(spec.name);
+        if (it == vm.end() || it->second.defaulted()) continue;
+        spec.set(p, parseValue(spec, it->second.as<std::string>()));
+        set.push_back(spec.name);
+    }
+    return set;
 }
 
 std::string parametersToText(const RunParameters& p) {
@@ -205,40 +297,26 @@ std::string parametersToText(const RunParameters& p) {
 
 RunParameters parametersFromText(const std::string& text) {
     RunParameters p;
-    const std::vector<NamedParameter> defaults = physicsParameters(p);
     std::istringstream in(text);
-    std::string line;
-    int line_no = 0;
-    while (std::getline(in, line)) {
-        ++line_no;
-        const auto eq = line.find('=');
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        if (eq == std::string::npos)
-            throw std::invalid_argument("parameter text line " + std::to_string(line_no) +
-                                        ": no '='");
-        auto trim = [](std::string t) {
-            t.erase(0, t.find_first_not_of(" \t\r"));
-            t.erase(t.find_last_not_of(" \t\r") + 1);
-            return t;
-        };
-        const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
-        auto it = std::find_if(defaults.begin(), defaults.end(),
-                               [&](const NamedParameter& d) { return d.name == key; });
-        if (it == defaults.end())
-            throw std::invalid_argument("parameter text: unknown key '" + key + "'");
-        NamedParameter parsed{key, value};
-        try {
-            if (std::holds_alternative<double>(it->value))
-                parsed.value = std::stod(value);
-            else if (std::holds_alternative<std::int64_t>(it->value))
-                parsed.value = static_cast<std::int64_t>(std::stoll(value));
-        } catch (const std::exception&) {
-            throw std::invalid_argument("parameter text: '" + key + " = " + value +
-                                        "' is not a number");
-        }
-        setParameter(p, parsed);
+    po::variables_map vm;
+    try {
+        po::store(po::parse_config_file(in, parameterOptions("", KeyScope::Stored), false), vm);
+        applyOptions(p, vm);
+    } catch (const po::error& e) {
+        throw std::invalid_argument(std::string("parameter text: ") + e.what());
     }
     return p;
+}
+
+std::string parameterTableMarkdown() {
+    std::string md = "| key | default | unit | meaning |\n|---|---|---|---|\n";
+    for (const ParameterSpec& spec : parameterTable()) {
+        const std::string def = *spec.default_text ? "`" + std::string(spec.default_text) + "`"
+                                                   : std::string("(none)");
+        md += "| `" + std::string(spec.name) + "` | " + def + " | " + spec.unit + " | " +
+              spec.meaning + " |\n";
+    }
+    return md;
 }
 
 } // namespace dem

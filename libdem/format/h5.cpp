@@ -14,6 +14,16 @@ namespace {
     throw H5Error((file.empty() ? std::string() : file + ": ") + what);
 }
 
+/// The object's path in its file ("/events/detail").
+std::string objectName(hid_t obj) {
+    const ssize_t len = H5Iget_name(obj, nullptr, 0);
+    if (len <= 0) return "?";
+    std::string s(static_cast<std::size_t>(len) + 1, '\0');
+    H5Iget_name(obj, s.data(), s.size());
+    s.resize(static_cast<std::size_t>(len));
+    return s;
+}
+
 hid_t check(hid_t id, hid_t loc, const std::string& what) {
     if (id < 0) fail(loc, what);
     return id;
@@ -373,8 +383,13 @@ Series Series::openStrings(hid_t loc, const std::string& name) {
 }
 
 void Series::appendString(const std::string& text) {
+    if (text.size() + 1 > string_width_) {
+        const std::string name = objectName(dataset_.id());
+        fail(dataset_.id(), "a text of " + std::to_string(text.size()) + " bytes does not fit '" +
+                                name + "', whose rows hold " + std::to_string(string_width_ - 1));
+    }
     std::string row(string_width_, '\0');
-    row.replace(0, std::min(text.size(), string_width_ - 1), text, 0, string_width_ - 1);
+    row.replace(0, text.size(), text);
     append(row.data());
 }
 
@@ -502,6 +517,25 @@ std::vector<std::string> readStrings(hid_t loc, const std::string& path) {
             out.emplace_back(buffer.c_str() + k * width);
     }
     return out;
+}
+
+std::string readStringRow(hid_t loc, const std::string& path, hsize_t row) {
+    Handle d = openDataset(loc, path);
+    Handle t(H5Dget_type(d.id()));
+    if (H5Tget_class(t.id()) != H5T_STRING || H5Tis_variable_str(t.id()) > 0)
+        fail(loc, "dataset '" + path + "' is not a fixed-width string series");
+    std::vector<hsize_t> dims = dimensions(d.id());
+    if (dims.size() != 1 || row >= dims[0])
+        fail(loc, "dataset '" + path + "' has no row " + std::to_string(row));
+    const std::size_t width = H5Tget_size(t.id());
+    hsize_t start = row, count = 1;
+    Handle fs(H5Dget_space(d.id()));
+    H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, &start, nullptr, &count, nullptr);
+    Handle ms(H5Screate_simple(1, &count, nullptr));
+    std::string buffer(width + 1, '\0');
+    checkStatus(H5Dread(d.id(), t.id(), ms.id(), fs.id(), H5P_DEFAULT, buffer.data()), loc,
+                "cannot read row " + std::to_string(row) + " of '" + path + "'");
+    return std::string(buffer.c_str());
 }
 
 std::vector<double> readDoubleRow(hid_t loc, const std::string& path, hsize_t row) {

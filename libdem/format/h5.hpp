@@ -91,8 +91,11 @@ public:
     static Series openStrings(hid_t loc, const std::string& name);
     /// Append one row of prod(tail) elements.
     void append(const void* row);
-    /// Longer texts are cut at width - 1 bytes.
+    /// Throws H5Error naming the series when `text` is longer than width - 1 bytes: a stored text
+    /// is whole or not stored (a cut JSON text would no longer parse).
     void appendString(const std::string& text);
+    /// Bytes a string row holds, the terminating NUL included (0 for a numeric series).
+    std::size_t stringWidth() const { return string_width_; }
     /// Append `rows` rows at once (contiguous).
     void appendRows(const void* data, hsize_t rows);
     hsize_t rows() const { return rows_; }
@@ -120,5 +123,7 @@ std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_
                                       hsize_t count);
 /// Every element of a 1-D string dataset (fixed or variable length).
 std::vector<std::string> readStrings(hid_t loc, const std::string& path);
+/// Element `row` of a 1-D fixed-width string dataset, reading that row alone.
+std::string readStringRow(hid_t loc, const std::string& path, hsize_t row);
 
 } // namespace dem::h5

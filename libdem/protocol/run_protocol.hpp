@@ -1,10 +1,12 @@
 #pragma once
 // The protocol of a run: initial state (prepared or from a LAMMPS data file), set-up forces, shear
-// steps to the target with sampling, frames and checkpoints written to the run file, and the
-// averages of the sampling window. Also restart from a checkpoint and verification of a file by
-// replay. dem-sim is a thin command-line shell around these functions.
-#include "libdem/format/run_file.hpp"
+// steps to the target with sampling, frames and checkpoints written to the run file (fresh_run.cpp);
+// restart from a checkpoint, in place or into a branch (restart_run.cpp); verification of a file by
+// replay (verify_run.cpp). dem-sim is a thin command-line shell around these functions; what a run
+// measured is read back from its file by libanalysis.
+#include "libdem/core/observables.hpp"
 #include "libdem/core/run_parameters.hpp"
+#include "libdem/format/records.hpp"
 
 #include <atomic>
 #include <functional>
@@ -15,19 +17,6 @@
 #include <vector>
 
 namespace dem {
-
-struct ContactTime {
-    double seconds = 0.0; ///< duration of a binary collision of the lightest pair [sqrt(m0/kn)]
-    double steps = 0.0;   ///< the same in time steps
-};
-/// Linear spring-dashpot contact time pi / sqrt(kn/m_red - gamma_n^2/4) of the lightest pair.
-ContactTime lightestPairContactTime(const Particles& p, const ContactParameters& c, double dt);
-
-struct WindowAverage {
-    std::string name;
-    double mean = 0.0;
-    std::size_t samples = 0;
-};
 
 enum class StopReason { Done, AlreadyComplete, Signal };
 
@@ -49,7 +38,6 @@ struct RunReport {
     std::int64_t neighbor_builds = 0;
     std::int64_t checkpoints_written = 0;
     std::string kernel;
-    std::vector<WindowAverage> window; ///< averages over window-start <= strain <= window-end
     Observables last;
     std::vector<std::string> warnings;
 };
@@ -90,8 +78,5 @@ struct VerifiedSegment {
 };
 /// Replays every segment between consecutive checkpoints and compares the stored state bit for bit.
 std::vector<VerifiedSegment> verifyRun(const std::string& file);
-
-/// Averages of each observable over samples whose strain lies in [from, to].
-std::vector<WindowAverage> windowAverages(const RunFileReader& file, double from, double to);
 
 } // namespace dem

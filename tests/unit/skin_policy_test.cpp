@@ -8,6 +8,7 @@
 #include "libdem/format/run_file.hpp"
 #include "libdem/engine/neighbor/skin_policy.hpp"
 #include "libdem/protocol/preparation.hpp"
+#include "libdem/protocol/state_exchange.hpp"
 
 #include <gtest/gtest.h>
 
@@ -121,11 +122,11 @@ TEST(UnitSkinPolicy, ARestartContinuesWithTheRecordedSkinBitForBit) {
     params.skin = 0.3;
     dem::Simulation run(scene.start, scene.box, scene.law, adaptiveSettings());
     run.setup(false);
-    dem::RunFileWriter writer(path, params, dem::RunFileMetadata{}, run);
+    dem::RunFileWriter writer(path, params, dem::RunFileMetadata{}, run.particles(), run.box());
     std::vector<double> recorded_skins;
     for (int k = 0; k < 6; ++k) {
         run.advance(97);
-        writer.appendCheckpoint(run, params);
+        writer.appendCheckpoint(dem::checkpointOf(run, params));
         recorded_skins.push_back(run.neighborList().skin());
     }
     writer.commit(false);

@@ -4,7 +4,7 @@
 // constant: |v_t| = r_i w_i + r_j w_j.
 #include "dem_test_support.hpp"
 
-#include "libdem/engine/observe/observables.hpp"
+#include "libdem/engine/observe/measure.hpp"
 #include "libdem/engine/sim/simulation.hpp"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // branches of F_c, their continuity, normal damping, per-particle pressure and the stress split.
 #include "dem_test_support.hpp"
 
-#include "libdem/engine/observe/observables.hpp"
+#include "libdem/engine/observe/measure.hpp"
 #include "libdem/engine/sim/simulation.hpp"
 
 #include <gtest/gtest.h>

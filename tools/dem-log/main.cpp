@@ -1,46 +1,47 @@
 // dem-log: the event history of a run file, as text or JSON.
-#include "libdem/format/run_file.hpp"
+#include "common/tool.hpp"
 
-#include <boost/program_options.hpp>
+#include "libdem/format/json_text.hpp"
+#include "libdem/format/run_file_reader.hpp"
 
 #include <cstdio>
 #include <iostream>
 
-namespace po = boost::program_options;
-
 int main(int argc, char** argv) {
+    dem::tool::Tool t{"dem-log", "dem-log FILE.h5 [--json]",
+                      "The event history of a run file: creation, preparation, checkpoints, "
+                      "snapshots, restarts, parameter changes and stops."};
     std::string file;
     bool json = false;
-    po::options_description o("dem-log FILE.h5 [--json]");
-    o.add_options()("help,h", "print this help")("file", po::value(&file),
-                                                 "run file written by dem-sim")(
-        "json", po::bool_switch(&json), "one JSON array of events instead of a table");
-    po::positional_options_description pos;
-    pos.add("file", 1);
-    try {
-        po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(o).positional(pos).run(), vm);
-        po::notify(vm);
-        if (vm.count("help")) {
-            std::cout << o << "\n";
-            return 0;
-        }
-        if (file.empty()) throw std::runtime_error("no run file given");
+    t.options.add_options()("file", po::value(&file), "run file written by dem-sim")(
+        "json", po::bool_switch(&json),
+        "one JSON array of events {index, step, time, wall_clock, kind, detail}");
+    t.positional.add("file", 1);
+    return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
+        if (file.empty()) throw dem::tool::UsageError("no run file given");
         dem::RunFileReader reader(file);
         const std::vector<dem::Event> events = reader.events();
         if (json) {
-            std::cout << "[\n";
+            dem::Json out = dem::Json::array();
             for (std::size_t k = 0; k < events.size(); ++k) {
                 const dem::Event& e = events[k];
-                char time[64];
-                std::snprintf(time, sizeof time, "%.17g", e.time);
-                std::cout << "  {\"index\": " << k << ", \"step\": " << e.step
-                          << ", \"time\": " << time << ", \"wall_clock\": \""
-                          << dem::jsonEscape(e.wall_clock) << "\", \"kind\": \""
-                          << dem::jsonEscape(e.kind)
-                          << "\", \"detail\": " << (e.detail.empty() ? "{}" : e.detail) << "}"
-                          << (k + 1 < events.size() ? "," : "") << "\n";
+                // A detail is stored as JSON text; one that does not parse (a damaged file, or
+                // a file whose writer cut a long detail) is given as the text it is.
+                dem::Json detail = dem::Json::parse(e.detail.empty() ? "{}" : e.detail, nullptr,
+                                                    false);
+                if (detail.is_discarded()) detail = e.detail;
+                out.push_back({{"index", k},
+                               {"step", e.step},
+                               {"time", e.time},
+                               {"wall_clock", e.wall_clock},
+                               {"kind", e.kind},
+                               {"detail", detail}});
             }
+            // One event a line, so that the output also reads well with grep and tail.
+            std::cout << "[\n";
+            for (std::size_t k = 0; k < out.size(); ++k)
+                std::cout << "  " << dem::jsonText(out[k]) << (k + 1 < out.size() ? "," : "")
+                          << "\n";
             std::cout << "]\n";
         } else {
             std::printf("%-5s %-12s %-14s %-20s %-17s %s\n", "#", "step", "time",
@@ -54,9 +55,6 @@ int main(int argc, char** argv) {
                             e.kind.c_str(), detail.c_str());
             }
         }
-    } catch (const std::exception& e) {
-        std::cerr << "dem-log: error: " << e.what() << "\n";
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }

@@ -14,7 +14,9 @@
 // a run rebuilt from the same positions (a restart at a checkpoint, where the protocol rebuilds)
 // sums the same terms in the same order. The tangential springs live beside the entries and are
 // carried across rebuilds by matching pairs.
+#include "libdem/core/contact_record.hpp"
 #include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/neighbor_list_record.hpp"
 #include "libdem/engine/neighbor/sheared_displacement.hpp"
 #include "libdem/engine/simd/lanes.hpp"
 #include "libdem/core/particles.hpp"
@@ -120,24 +122,9 @@ public:
     /// Returns the permutation to apply, new index -> old index. The springs stay where they are.
     std::vector<std::uint32_t> renumberToKernelOrder();
 
-    /// What determines the list: the positions it was built from and the box at that step, plus
-    /// the references the skin criterion measures displacements from (the build positions moved
-    /// with every periodic wrap since). Stored in checkpoints, so a restart rebuilds the very
-    /// list (and summation order) the interrupted run was using.
-    struct BuildRecord {
-        std::int64_t step = 0;
-        double offset = 0.0;      ///< box offset at the build
-        double strain = 0.0;      ///< box strain at the build
-        std::vector<double> x, y; ///< positions at the build, by storage index
-        /// The build positions moved with every periodic wrap since, by storage index.
-        std::vector<double> ref_x, ref_y;
-        /// The skin criterion's sheared-frame x references (DisplacementReferences::sheared_x);
-        /// empty where unrecorded (a file of schema 1.1): restore() then builds afresh.
-        std::vector<double> sheared_ref_x;
-        /// The list's skin; 0 where unrecorded (a file of schema 1.2 or older): restore() then
-        /// keeps the list's present skin.
-        double skin = 0.0;
-    };
+    /// The list as plain values (core/neighbor_list_record.hpp): stored in checkpoints, so a
+    /// restart rebuilds the very list (and summation order) the interrupted run was using.
+    using BuildRecord = NeighborListRecord;
     BuildRecord buildRecord() const;
     /// Rebuild the list a BuildRecord describes (springs start at zero: import them after); one
     /// without sheared-frame references gets a list built from the current positions instead.
@@ -292,14 +279,6 @@ private:
 } // namespace dem
 
 namespace dem {
-
-/// One contact's tangential spring keyed by particle ids (id_i < id_j), as stored in files.
-struct ContactRecord {
-    std::int64_t id_i;
-    std::int64_t id_j;
-    double sx; ///< spring of the (i, j) evaluation; the (j, i) one is its exact negation
-    double sy;
-};
 
 /// Non-zero springs of the list, one record per pair, ordered by (id_i, id_j).
 std::vector<ContactRecord> exportHistory(const NeighborList& list, const Particles& p);

@@ -2,17 +2,14 @@
 // Per-particle pair virial W_i = sum_j r_ij (x) F_ij, split by the force that carries it, filled by
 // the pair loop on sample steps only. Global stress (eq. stress) uses (1/2) sum_i W_i because the
 // list is full; the particle pressure p_i^(c) uses the conservative parts of W_i alone.
+#include "libdem/core/observables.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace dem {
-
-enum class VirialPart : int { Repulsive = 0, Attractive = 1, Dissipative = 2, Tangential = 3 };
-inline constexpr int kVirialPartCount = 4;
-inline constexpr std::array<const char*, kVirialPartCount> kVirialPartNames = {
-    "repulsive", "attractive", "dissipative", "tangential"};
 
 /// xx, yy, xy and yx components of r_ij,alpha F_ij,beta for each part, and the contact count;
 /// `Real` is double per particle, or a vector of lanes inside the pair kernel.

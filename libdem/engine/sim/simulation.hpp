@@ -7,7 +7,7 @@
 #include "libdem/engine/integrate/velocity_verlet.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
 #include "libdem/engine/neighbor/skin_policy.hpp"
-#include "libdem/engine/observe/observables.hpp"
+#include "libdem/engine/observe/measure.hpp"
 #include "libdem/engine/observe/virial_sample.hpp"
 #include "libdem/engine/parallel/record_halo.hpp"
 #include "libdem/engine/parallel/team.hpp"

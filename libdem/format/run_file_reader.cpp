@@ -1,0 +1,300 @@
+#include "libdem/format/run_file_reader.hpp"
+
+#include "libdem/format/layout.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace dem {
+using namespace layout;
+namespace {
+
+/// What every stored particle set must satisfy; a violation means a damaged file.
+void validateParticles(const Particles& p, const std::string& path, const std::string& where) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        auto bad = [&](const std::string& what) {
+            throw h5::H5Error(path + ": " + where + ": particle " + std::to_string(i) + " (id " +
+                              std::to_string(p.id[i]) + ") has " + what + " (damaged file?)");
+        };
+        if (p.id[i] < 1 || (i > 0 && p.id[i] <= p.id[i - 1])) bad("an id out of order or below 1");
+        if (!(p.radius[i] > 0.0) || !std::isfinite(p.radius[i])) bad("a non-positive diameter");
+        if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i])) bad("a non-positive mass");
+        if (!std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i] + p.fx[i] + p.fy[i] +
+                           p.torque[i]))
+            bad("a non-finite position, velocity, spin, force or torque");
+    }
+    // Two disks at one point cannot be a state of the model; it is what a zeroed block (whose
+    // Fletcher-32 checksum is zero too, so HDF5 accepts it) reads back as.
+    std::vector<std::size_t> by_position(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        by_position[i] = i;
+    auto key = [&](std::size_t i) { return std::pair{p.x[i], p.y[i]}; };
+    std::sort(by_position.begin(), by_position.end(),
+              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    for (std::size_t k = 1; k < by_position.size(); ++k) {
+        const std::size_t a = by_position[k - 1], b = by_position[k];
+        if (key(a) == key(b))
+            throw h5::H5Error(path + ": " + where + ": particles id " + std::to_string(p.id[a]) +
+                              " and " + std::to_string(p.id[b]) +
+                              " are at the same position (damaged file?)");
+    }
+}
+
+/// The time-independent particle data (id, species, diameter, mass), sized for a frame or
+/// checkpoint.
+Particles readStaticParticles(hid_t f, const std::string& path) {
+    const std::string g = kParticleGroup;
+    const std::vector<std::int64_t> ids = h5::readInts(f, g + "/id");
+    const std::vector<std::int64_t> species = h5::readInts(f, g + "/species");
+    const std::vector<double> diameter = h5::readDoubles(f, g + "/diameter");
+    const std::vector<double> mass = h5::readDoubles(f, g + "/mass");
+    const std::size_t n = ids.size();
+    if (species.size() != n || diameter.size() != n || mass.size() != n)
+        throw h5::H5Error(path + ": id, species, diameter and mass have different lengths");
+    Particles p;
+    p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        p.id[i] = ids[i];
+        p.type[i] = static_cast<int>(species[i]);
+        p.radius[i] = 0.5 * diameter[i];
+        p.mass[i] = mass[i];
+    }
+    return p;
+}
+
+} // namespace
+
+RunFileReader::RunFileReader(const std::string& path)
+    : path_(path), file_(h5::openFile(path, false)) {
+    const hid_t f = file_.id();
+    if (!h5::exists(f, "h5md")) throw h5::H5Error(path + ": not an H5MD file (no /h5md group)");
+    if (!h5::exists(f, "h5md/modules/dem2d"))
+        throw h5::H5Error(path + ": H5MD file not written by dem2d (no /h5md/modules/dem2d)");
+    h5::Handle mod = h5::openGroup(f, "h5md/modules/dem2d");
+    std::vector<int> v = h5::readIntVectorAttribute(mod.id(), "version");
+    if (v.size() != 2) throw h5::H5Error(path + ": schema version must be [major, minor]");
+    version_ = {v[0], v[1]};
+    if (version_.major != kSchemaMajor)
+        throw h5::H5Error(path + ": schema version " + std::to_string(v[0]) + "." +
+                          std::to_string(v[1]) + " is not readable by this dem2d (schema " +
+                          std::to_string(kSchemaMajor) + "." + std::to_string(kSchemaMinor) +
+                          "): major versions differ");
+    frame_steps_ = h5::readInts(f, kFrameStep);
+    checkpoint_steps_ = h5::readInts(f, "/checkpoints/step");
+}
+
+Checkpoint RunFileReader::checkpoint(std::size_t k) const {
+    if (k >= checkpoint_steps_.size())
+        throw std::out_of_range(path_ + ": checkpoint " + std::to_string(k) +
+                                " does not exist (file has " +
+                                std::to_string(checkpoint_steps_.size()) + ")");
+    const hid_t f = file_.id();
+    const std::string g = kParticleGroup, cp = "/checkpoints/";
+    Checkpoint c;
+    c.step = checkpoint_steps_[k];
+    c.time = h5::readDoubleRows(f, cp + "time", k, 1).at(0);
+    c.strain = h5::readDoubleRows(f, cp + "strain", k, 1).at(0);
+    c.particles = readStaticParticles(f, path_);
+    const std::size_t n = c.particles.size();
+    const std::vector<double> state = h5::readDoubleRows(f, cp + "state", k, 1);
+    if (state.size() != n * kStateColumns)
+        throw h5::H5Error(path_ + ": checkpoint state has " + std::to_string(state.size()) +
+                          " values, expected " + std::to_string(n * kStateColumns));
+    Particles& p = c.particles;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double* row = &state[i * kStateColumns];
+        p.x[i] = row[0];
+        p.y[i] = row[1];
+        p.vx[i] = row[2];
+        p.vy[i] = row[3];
+        p.omega[i] = row[4];
+        p.fx[i] = row[5];
+        p.fy[i] = row[6];
+        p.torque[i] = row[7];
+    }
+    validateParticles(p, path_, "checkpoint " + std::to_string(k));
+    const std::vector<double> b = h5::readDoubleRows(f, cp + "box", k, 1);
+    if (b.size() != kBoxColumns) throw h5::H5Error(path_ + ": checkpoint box must have 8 columns");
+    for (double v : b)
+        if (!std::isfinite(v))
+            throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+                              " has a non-finite box (damaged file?)");
+    if (!(b[0] > 0.0 && b[1] > 0.0 && b[5] > 0.0))
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+                          " has a non-positive box or time step (damaged file?)");
+    c.box = LeesEdwardsBox(b[0], b[1], b[4], b[5]);
+    c.box.setOrigin(b[2], b[3]);
+    c.box.setReference(h5::readIntRows(f, cp + "box_reference_step", k, 1).at(0), b[6], b[7]);
+    c.box.setStep(c.step);
+    const std::int64_t first = h5::readIntRows(f, cp + "contact_first", k, 1).at(0);
+    const std::int64_t count = h5::readIntRows(f, cp + "contact_count", k, 1).at(0);
+    if (first < 0 || count < 0)
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+                          " has a negative contact range");
+    const std::vector<std::int64_t> pair_ids = h5::readIntRows(f, cp + "contact_ids", first, count);
+    const std::vector<double> springs = h5::readDoubleRows(f, cp + "contact_springs", first, count);
+    c.contacts.resize(static_cast<std::size_t>(count));
+    for (std::size_t q = 0; q < c.contacts.size(); ++q)
+        c.contacts[q] = {pair_ids[2 * q], pair_ids[2 * q + 1], springs[2 * q], springs[2 * q + 1]};
+    if (h5::dimensions(h5::openDataset(f, cp + "parameters").id()).at(0) <= k)
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has no parameters");
+    try {
+        c.parameters = parametersFromText(h5::readStringRow(f, cp + "parameters", k));
+    } catch (const std::exception& e) {
+        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " parameters: " + e.what());
+    }
+    if (h5::exists(f, cp + "list_build_step")) {
+        const std::int64_t build_step = h5::readIntRows(f, cp + "list_build_step", k, 1).at(0);
+        {
+            const std::string where = path_ + ": checkpoint " + std::to_string(k);
+            if (build_step < 0 || build_step > c.step)
+                throw h5::H5Error(where + " has a neighbour list built at step " +
+                                  std::to_string(build_step) + " (damaged file?)");
+            const std::vector<double> lb = h5::readDoubleRows(f, cp + "list_build_box", k, 1);
+            const std::vector<double> lp = h5::readDoubleRows(f, cp + "list_positions", k, 1);
+            if (lb.size() != 2 || lp.size() != 4 * n)
+                throw h5::H5Error(where + ": neighbour-list record has the wrong shape");
+            for (double v : lb)
+                if (!std::isfinite(v))
+                    throw h5::H5Error(where + " has a non-finite neighbour-list box (damaged?)");
+            for (double v : lp)
+                if (!std::isfinite(v))
+                    throw h5::H5Error(where +
+                                      " has non-finite neighbour-list positions (damaged?)");
+            NeighborListRecord r;
+            r.step = build_step;
+            r.offset = lb[0];
+            r.strain = lb[1];
+            r.x.resize(n);
+            r.y.resize(n);
+            r.ref_x.resize(n);
+            r.ref_y.resize(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                r.x[i] = lp[4 * i];
+                r.y[i] = lp[4 * i + 1];
+                r.ref_x[i] = lp[4 * i + 2];
+                r.ref_y[i] = lp[4 * i + 3];
+            }
+            if (h5::exists(f, cp + "list_sheared_reference_x")) {
+                r.sheared_ref_x = h5::readDoubleRows(f, cp + "list_sheared_reference_x", k, 1);
+                if (r.sheared_ref_x.size() != n)
+                    throw h5::H5Error(where + ": sheared-frame references have the wrong shape");
+                for (double v : r.sheared_ref_x)
+                    if (!std::isfinite(v))
+                        throw h5::H5Error(where +
+                                          " has non-finite sheared-frame references (damaged?)");
+            }
+            if (h5::exists(f, cp + "list_skin")) {
+                r.skin = h5::readDoubleRows(f, cp + "list_skin", k, 1).at(0);
+                if (!(r.skin > 0.0) || !std::isfinite(r.skin))
+                    throw h5::H5Error(where + " has a neighbour-list skin of " +
+                                      std::to_string(r.skin) + " (damaged file?)");
+            }
+            c.neighbor_list = std::move(r);
+        }
+    }
+    c.frames = h5::readIntRows(f, cp + "frames", k, 1).at(0);
+    c.samples = h5::readIntRows(f, cp + "samples", k, 1).at(0);
+    return c;
+}
+
+std::vector<Event> RunFileReader::events() const {
+    const hid_t f = file_.id();
+    const std::vector<std::int64_t> steps = h5::readInts(f, "/events/step");
+    const std::vector<double> times = h5::readDoubles(f, "/events/time");
+    const std::vector<std::string> wall = h5::readStrings(f, "/events/wall_clock");
+    const std::vector<std::string> kind = h5::readStrings(f, "/events/kind");
+    const std::vector<std::string> detail = h5::readStrings(f, "/events/detail");
+    const std::size_t n = steps.size();
+    if (times.size() != n || wall.size() != n || kind.size() != n || detail.size() != n)
+        throw h5::H5Error(path_ + ": the event table's columns have different lengths");
+    std::vector<Event> out(n);
+    for (std::size_t k = 0; k < n; ++k)
+        out[k] = {steps[k], times[k], wall[k], kind[k], detail[k]};
+    return out;
+}
+
+Frame RunFileReader::frame(std::size_t k) const {
+    if (k >= frame_steps_.size())
+        throw std::out_of_range(path_ + ": frame " + std::to_string(k) +
+                                " does not exist (file has " + std::to_string(frame_steps_.size()) +
+                                ")");
+    const hid_t f = file_.id();
+    const std::string g = kParticleGroup;
+    Frame fr;
+    fr.step = frame_steps_[k];
+    fr.time = h5::readDoubleRows(f, kFrameTime, k, 1).at(0);
+    fr.particles = readStaticParticles(f, path_);
+    const std::size_t n = fr.particles.size();
+    auto row = [&](const std::string& name, std::size_t width) {
+        std::vector<double> r = h5::readDoubleRow(f, g + "/" + name + "/value", k);
+        if (r.size() != n * width)
+            throw h5::H5Error(path_ + ": " + name + " has " + std::to_string(r.size()) +
+                              " values in frame " + std::to_string(k) + ", expected " +
+                              std::to_string(n * width));
+        return r;
+    };
+    const auto pos = row("position", 3), vel = row("velocity", 3), force = row("force", 3);
+    const auto omega = row("omega", 1), torque = row("torque", 1);
+    fr.pressure = row("pressure", 1);
+    Particles& p = fr.particles;
+    for (std::size_t i = 0; i < n; ++i) {
+        p.x[i] = pos[3 * i];
+        p.y[i] = pos[3 * i + 1];
+        p.vx[i] = vel[3 * i];
+        p.vy[i] = vel[3 * i + 1];
+        p.fx[i] = force[3 * i];
+        p.fy[i] = force[3 * i + 1];
+        p.omega[i] = omega[i];
+        p.torque[i] = torque[i];
+    }
+    const std::vector<double> edges = h5::readDoubleRow(f, g + "/box/edges/value", k);
+    if (edges.size() != 9) throw h5::H5Error(path_ + ": box/edges must be 3x3");
+    validateParticles(p, path_, "frame " + std::to_string(k));
+    for (double v : fr.pressure)
+        if (!std::isfinite(v))
+            throw h5::H5Error(path_ + ": frame " + std::to_string(k) +
+                              " has a non-finite pressure (damaged file?)");
+    for (double v : edges)
+        if (!std::isfinite(v))
+            throw h5::H5Error(path_ + ": frame " + std::to_string(k) +
+                              " has a non-finite box (damaged file?)");
+    fr.lx = edges[0];
+    fr.ly = edges[4];
+    fr.offset = h5::readDoubleRow(f, g + "/box/lees_edwards/offset/value", k).at(0);
+    fr.shear_velocity = h5::readDoubleRow(f, g + "/box/lees_edwards/shear_velocity/value", k).at(0);
+    h5::Handle box = h5::openGroup(f, g + "/box");
+    fr.xlo = h5::readDoubleAttribute(box.id(), "origin_x");
+    fr.ylo = h5::readDoubleAttribute(box.id(), "origin_y");
+    return fr;
+}
+
+std::map<std::string, ParameterValue> RunFileReader::parameters() const {
+    h5::Handle pg = h5::openGroup(file_.id(), "parameters");
+    std::map<std::string, ParameterValue> out;
+    for (const std::string& name : h5::attributeNames(pg.id())) {
+        switch (h5::attributeClass(pg.id(), name)) {
+        case H5T_STRING:
+            out[name] = h5::readStringAttribute(pg.id(), name);
+            break;
+        case H5T_INTEGER:
+            out[name] = h5::readIntAttribute(pg.id(), name);
+            break;
+        default:
+            out[name] = h5::readDoubleAttribute(pg.id(), name);
+            break;
+        }
+    }
+    return out;
+}
+
+std::vector<double> RunFileReader::observable(const std::string& name) const {
+    return h5::readDoubles(file_.id(), "observables/" + name + "/value");
+}
+std::vector<std::int64_t> RunFileReader::observableSteps(const std::string& name) const {
+    return h5::readInts(file_.id(), "observables/" + name + "/step");
+}
+
+} // namespace dem

@@ -1,0 +1,49 @@
+#pragma once
+// Reads a run file of any minor version of schema kSchemaMajor (schemas/run-file.md). Everything
+// it returns is validated: a foreign, truncated or damaged file throws h5::H5Error with a message
+// naming the file, the record and the problem.
+#include "libdem/core/run_parameters.hpp"
+#include "libdem/format/h5.hpp"
+#include "libdem/format/records.hpp"
+#include "libdem/format/schema.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace dem {
+
+class RunFileReader {
+public:
+    /// Opens and validates the header; a foreign, truncated or unknown-major file throws with a
+    /// message naming the file and the problem.
+    explicit RunFileReader(const std::string& path);
+
+    SchemaVersion version() const { return version_; }
+    std::size_t frameCount() const { return frame_steps_.size(); }
+    const std::vector<std::int64_t>& frameSteps() const { return frame_steps_; }
+    /// Frame k, reading that frame's rows alone.
+    Frame frame(std::size_t k) const;
+    /// Parameters as stored at creation, by name.
+    std::map<std::string, ParameterValue> parameters() const;
+    /// Time series of one observable.
+    std::vector<double> observable(const std::string& name) const;
+    std::vector<std::int64_t> observableSteps(const std::string& name) const;
+
+    std::size_t checkpointCount() const { return checkpoint_steps_.size(); }
+    const std::vector<std::int64_t>& checkpointSteps() const { return checkpoint_steps_; }
+    /// Checkpoint k, reading that checkpoint's rows alone.
+    Checkpoint checkpoint(std::size_t k) const;
+    std::vector<Event> events() const;
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+    h5::Handle file_;
+    SchemaVersion version_;
+    std::vector<std::int64_t> frame_steps_;
+    std::vector<std::int64_t> checkpoint_steps_;
+};
+
+} // namespace dem

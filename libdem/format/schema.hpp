@@ -1,0 +1,17 @@
+#pragma once
+// The run-file schema's version and fixed names (schemas/run-file.md). Minor versions only add:
+// a reader of this major version reads every file of it, and frozen samples of each minor version
+// (tests/data) are read forever.
+namespace dem {
+
+inline constexpr int kSchemaMajor = 1;
+inline constexpr int kSchemaMinor = 3;
+/// The H5MD particle group every frame element lives under.
+inline constexpr const char* kParticleGroup = "/particles/all";
+
+struct SchemaVersion {
+    int major = 0;
+    int minor = 0;
+};
+
+} // namespace dem
