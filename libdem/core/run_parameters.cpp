@@ -309,14 +309,17 @@ RunParameters parametersFromText(const std::string& text) {
 }
 
 std::string parameterTableMarkdown() {
-    std::string md = "| key | default | unit | meaning |\n|---|---|---|---|\n";
+    std::ostringstream md;
+    md << "| key | default | unit | meaning |\n|---|---|---|---|\n";
     for (const ParameterSpec& spec : parameterTable()) {
-        const std::string def = *spec.default_text ? "`" + std::string(spec.default_text) + "`"
-                                                   : std::string("(none)");
-        md += "| `" + std::string(spec.name) + "` | " + def + " | " + spec.unit + " | " +
-              spec.meaning + " |\n";
+        md << "| `" << spec.name << "` | ";
+        if (*spec.default_text)
+            md << '`' << spec.default_text << '`';
+        else
+            md << "(none)";
+        md << " | " << spec.unit << " | " << spec.meaning << " |\n";
     }
-    return md;
+    return md.str();
 }
 
 } // namespace dem

@@ -12,6 +12,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace po = boost::program_options;
 
@@ -24,6 +25,8 @@ public:
 };
 
 struct Tool {
+    Tool(std::string name_, std::string synopsis_, std::string summary_)
+        : name(std::move(name_)), synopsis(std::move(synopsis_)), summary(std::move(summary_)) {}
     std::string name;     ///< "dem-export"
     std::string synopsis; ///< "dem-export FILE.h5 [--frame K|last] ..."
     std::string summary;  ///< one line: what it does
