@@ -56,18 +56,14 @@ public:
                             std::size_t, std::size_t, double, bool);
     /// From this many kernel positions (3 MiB of records) the system is large: its data no
     /// longer fit in the caches, and the kernel
-    ///  - prefetches the data of the blocks ahead (dem-sim, one thread, ns per particle-step,
-    ///    interleaved: N = 524288 33 -> 24, 131072 30 -> 21, but 8192 6 % slower, where the data
-    ///    are in cache already; see pair_kernel.hpp);
+    ///  - prefetches the data of the blocks ahead (pair_kernel.hpp): beyond the caches the kernel
+    ///    waits for its neighbours' records; in them the prefetches are extra instructions only;
     ///  - computes eta_n per pair from the masses instead of reading it from a per-entry table
-    ///    (ViscousNormalDampingFromMasses; the same bits). Measured with it at every size:
-    ///    N = 524288 28.3 -> 26.7, 65536 21.8 -> 21.4, but 8192 about 3 % slower in the force
-    ///    evaluation (one division more per pair).
-    /// A tuning for this machine's caches, between the sizes measured on either side of it (both
-    ///  variants interleaved, one thread, ns per particle-step): N = 32768 relaxed 23.8-24.2
-    ///  against 24.5-24.9 with it, sheared 25.1-25.6 against 27.1-27.5; N = 65536 relaxed
-    ///  28.0-29.0 against 26.4-26.8, sheared 29.7-33.2 against 27.6-28.9, two threads 12.3-12.7
-    ///  against 12.0-12.2 (a slow phase of the VM; see docs/architecture.md).
+    ///    (ViscousNormalDampingFromMasses; the same bits): one division more per pair is cheaper
+    ///    than streaming the table from memory, and dearer than reading it from the caches.
+    /// Neither changes a bit, so the threshold is a tuning for the caches of the machine it was
+    /// measured on: it lies between the largest size that ran faster without the variant and the
+    /// smallest that ran faster with it (journal: docs/notes/2026-12-code-comment-figures.md).
     static constexpr std::size_t kLargeSystemPositions = 49152;
     /// Moves that threshold (a check that both variants give the same bits, or a tuning).
     void setLargeSystemFrom(std::size_t positions) { large_system_from_ = positions; }

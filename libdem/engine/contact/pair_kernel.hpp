@@ -44,9 +44,10 @@ struct VirialLanes : VirialSums<VecD, VecD> {
 /// Blocks ahead of the one being evaluated whose data the kernel asks the memory for: their list
 /// entries, damping coefficients and springs (kTableAhead), and the records their reachable slots
 /// name (kRecordsAhead; its entries were asked for kTableAhead - kRecordsAhead blocks before).
-/// Measured with dem-bench-kernel, one thread, interleaved minima (force evaluation per
-/// particle): N = 524288 29.8 -> 19.4 ns. In cache it costs time, so ForceField asks for it only
-/// from ForceField::kLargeSystemPositions on.
+/// The records are asked for nearer than the entries because their indices are read from those
+/// entries, which must have arrived by then. Other distances did no better; in cache the
+/// prefetches cost time, so ForceField asks for them only from ForceField::kLargeSystemPositions
+/// on (journal: docs/notes/2026-12-code-comment-figures.md).
 inline constexpr std::size_t kTableAhead = 4, kRecordsAhead = 2;
 
 /// What block b asks the memory for (see above): the list entries of block b + kTableAhead, with
@@ -59,8 +60,8 @@ prefetchBlocksAhead(const NeighborList& list, const simd::ParticleRecord* rec, c
                     std::size_t block_end, double approach) {
     constexpr int W = simd::kLanes;
     const std::uint32_t* nbr = list.slotNeighbors();
-    // The neighbours' records are where a large system waits: 90 % lie within 128 kernel
-    // positions, but the rest are spread too irregularly for the hardware to predict.
+    // The neighbours' records are where a large system waits: most lie close to the block along
+    // the curve, but the rest are spread too irregularly for the hardware to predict.
     if (b + kTableAhead < block_end) {
         const std::size_t ahead = list.blockStart(b + kTableAhead);
         for (std::uint32_t s = 0; s < list.blockSlots(b + kTableAhead); ++s) {
@@ -113,9 +114,8 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
     double* __restrict hist_y = Friction::hasHistory ? list.history().sy.data() : nullptr;
     const LaneSeparation images(box);
     // Storage in kernel order (a Simulation renumbers it at every build): a whole block's forces
-    // go out as registers, not lane by lane through the order (about 190 scalar instructions a
-    // block). Interleaved, best of 5 to 7, ns per particle-step: N = 8192 one thread 15.4 -> 14.7,
-    // two threads 9.0 -> 8.5; N = 524288 sheared 30.8 -> 29.7. The same bits.
+    // go out as three register stores. Lane by lane through the order, the compiler spills the
+    // sums and runs a scalar loop beside the slots' vector work. The same bits either way.
     const bool identity_order = list.kernelOrderIsIdentity();
 
     for (std::size_t b = block_begin; b < block_end; ++b) {
@@ -156,9 +156,8 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
             }
             if (!simd::any(active)) {
                 // Nothing touches: the pairs that just separated forget their springs. Most
-                // such slots hold zeros already: left unwritten, their lines need no write-back
-                // (one thread, interleaved medians: N = 524288 37.1 -> 36.4 ns per particle-step,
-                // 65536 15.7 -> 14.6, 8192 unchanged).
+                // such slots hold zeros already and are left unwritten, so that their lines stay
+                // clean and are never written back to memory.
                 if constexpr (Friction::hasHistory) {
                     if (simd::anyBitSet(simd::load(hist_x + e), simd::load(hist_y + e))) {
                         simd::store(hist_x + e, VecD{});

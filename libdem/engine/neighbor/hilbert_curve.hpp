@@ -2,7 +2,8 @@
 // The Hilbert curve through a square grid of cells, for the neighbour list's cell order: cells
 // close on the curve are close in space at every scale, so a block of particles finds its
 // neighbours' records among those it has just read, also when the system is too large for the
-// caches (at N = 524288 one thread's step took 31 ns per particle against 40 along rows).
+// caches, where an order along rows of cells puts a cell's neighbours above and below a whole row
+// of cells away (journal: docs/notes/2026-12-code-comment-figures.md).
 #include <cstdint>
 #include <utility>
 

@@ -94,8 +94,8 @@ std::size_t NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& 
             first);
     };
     // Each thread appends its rows, one after the other, to a pool of its own: written in
-    // sequence, not into a small allocation per row scattered over the heap (which cost a build
-    // at N = 8192 in a run, caches cold, about 2.5 times what it costs warm).
+    // sequence, not into a small allocation per row scattered over the heap (which made a build
+    // inside a run, its caches cold, far slower than the same build repeated warm).
     std::vector<std::vector<Candidate>>& pools = scratch_.row_pools;
     std::vector<std::uint32_t>& row_pool = scratch_.row_pool;
     std::vector<std::size_t>& row_first = scratch_.row_first;
@@ -179,9 +179,8 @@ std::size_t NeighborList::collectRows(const Particles& p, const LeesEdwardsBox& 
         pools.resize(static_cast<std::size_t>(omp_get_num_threads()));
         // (the single's end waits for all: the pools exist)
         const std::uint32_t t = static_cast<std::uint32_t>(omp_get_thread_num());
-        // Taken out for the loop: the pools' headers share a cache line, and every append moved
-        // it between the cores (rate 1e-2, N = 8192, 43 builds, two threads: this loop 71 -> 58
-        // ms, one thread 114 ms).
+        // Taken out for the loop: the pools' headers share a cache line, and every append through
+        // them moved it between the cores.
         std::vector<Candidate> pool;
         pool.swap(pools[t]);
         pool.clear();
@@ -248,8 +247,8 @@ const std::vector<std::uint32_t>& NeighborList::hilbertRanks(int ncx, int ncy) {
             const std::uint32_t c = static_cast<std::uint32_t>(cy * ncx + cx);
             // x and y swapped: the first half of the curve is the bottom half of the box, so
             // that two threads meet along the middle and along the sheared boundary, as rows do,
-            // and the Lees-Edwards images do not reach across a seam (the other orientation made
-            // two threads 12 % slower at N = 8192).
+            // and the Lees-Edwards images do not reach across a seam (in the other orientation
+            // they do, and two threads ran slower).
             along[c] = {
                 hilbertIndex(side, static_cast<std::uint32_t>(cy), static_cast<std::uint32_t>(cx)),
                 c};

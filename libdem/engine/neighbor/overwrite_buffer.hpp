@@ -4,10 +4,10 @@
 //
 // Why not plain resize(): a sheared run's lists lengthen as the shear sets in, so each of the
 // first builds grew its tables by a little. Every growth reallocated, copied the old contents that
-// the build then overwrote, and touched fresh pages; on the benchmark VM a page fault costs about
-// 13 us, and the first build inside a run spent 10 ms of two threads' time in them (as long as 150
-// of their steps at N = 8192). A table that must grow is allocated anew, empty, with an eighth
-// more than it needs.
+// the build then overwrote, and touched fresh pages, whose faults cost the first builds inside a
+// run more than their own work. A table that must grow is allocated anew, empty, with an eighth
+// more than it needs, so that the growths that follow fit (journal:
+// docs/notes/2026-12-code-comment-figures.md).
 #include <cstddef>
 #include <vector>
 

@@ -1,13 +1,12 @@
 #pragma once
 // How thick the skin of the next neighbour list is. A fixed skin suits systems whose data fit in
-// the caches. Beyond them an old list costs more per step than a fresh one: at N = 524288,
-// sheared at rate 1e-3, one thread, steps ran 15 % slower on a list aged 300 to 1200 steps than
-// on lists rebuilt every 100 (builds not timed), and a skin of 0.1 instead of 0.3 made the
-// whole run 6 % faster on one and two threads, builds included (docs/architecture.md, "A skin
-// that follows the list's lifetime"). But a thin skin at a high rate rebuilds all the time (rate
-// 1e-2, N = 65536: skin 0.1 cost 1.5 times skin 0.3). So a large system's skin follows how long
-// its last list lived: a function of the trajectory alone (never of timings), the same on any
-// thread count and, since the checkpoint records the skin in use, after a restart.
+// the caches. Beyond them an old list costs more per step than a fresh one (its rows, and the
+// kernel order of the particles, age as the particles move), so a thinner skin rebuilt more often
+// pays for its builds. But a thin skin at a high rate rebuilds all the time and costs more than it
+// saves. So a large system's skin follows how long its last list lived: a function of the
+// trajectory alone (never of timings), the same on any thread count and, since the checkpoint
+// records the skin in use, after a restart (docs/architecture.md, "A skin that follows the list's
+// lifetime"; the measurements: docs/notes/2026-12-performance-experiments.md, the same heading).
 // Units: d0 for skins, steps for lifetimes.
 #include <algorithm>
 #include <cstddef>
@@ -16,14 +15,14 @@
 namespace dem {
 
 struct SkinPolicy {
-    /// Lists live about this many steps when the skin adapts (N = 65536, rate 1e-3, one thread:
-    /// fixed skins whose lists lived 400, 800 and 2000 steps ran 21.0, 22.3 and 23.6 ns per
-    /// particle-step, builds included).
+    /// Lists live about this many steps when the skin adapts: lists that lived longer ran slower,
+    /// builds included, and a shorter target gained nothing (the skin then sits at kThinnest).
     static constexpr std::int64_t kTargetLifetime = 400;
     /// The thinnest skin it picks [d0]: the thinnest measured (thinner was not tried).
     static constexpr double kThinnest = 0.05;
-    /// Systems of this many particles and more adapt their skin (N = 32768 on one thread gained
-    /// 4 % from skin 0.1, two threads neither gained nor lost; N = 8192 on two threads lost 3 %).
+    /// Systems of this many particles and more adapt their skin: the smallest size measured at
+    /// which a thin skin gained on one thread and cost two threads nothing. In the caches two
+    /// threads lose by it, a build being a larger share of their step.
     static constexpr std::size_t kAdaptiveFrom = 32768;
 
     /// The first list's skin where it adapts [d0]: no lifetime is known yet; 0.1 beat 0.3 at every

@@ -2,18 +2,14 @@
 // The seams between the threads of a team. A thread's blocks read a few records from the other
 // threads' ranges (the particles along the seams). Read where their owners write them, each such
 // record's line would cross the cores twice a step, and the owner's drift would wait for every
-// line it writes back: two threads on a 2-vCPU EPYC VM whose cores were 450 ns apart drifted
-// half the particles as slowly as one thread drifted all of them. Instead each owner packs what
-// the others import into a buffer after its drift, and each reader copies its imports from there
-// into a halo of its own beyond the kernel positions, which its list entries point at while the
-// team runs: no thread then reads a line another thread writes, except the packed buffers. There,
-// N = 8192, two threads: 9.4 to 7.6 ns per particle-step; where the cores were 100 ns apart,
-// 6.9 to 7.0. The owner packs with non-temporal stores: where the cores were 450 to 490 ns apart
-// (the placement this VM gave in most sessions) they gained 2 % at the median of 8 interleaved
-// runs on two of three configurations (packing took 2.3 to 3.3 us a step with plain stores); an
-// earlier session measured 3 % there and a 4 % loss where the cores were 100 ns apart, which
-// still leaves two threads near 1.9 times one. The slow placement is the one that decides
-// whether two threads gain 1.7.
+// line it writes back: where the cores are far apart, two threads then drift half the particles
+// no faster than one thread drifts all of them. Instead each owner packs what the others import
+// into a buffer after its drift, and each reader copies its imports from there into a halo of its
+// own beyond the kernel positions, which its list entries point at while the team runs: no thread
+// then reads a line another thread writes, except the packed buffers. The owner packs with
+// non-temporal stores (pack()): they gain where the cores are far apart and lose a little where
+// they are close, and the far placement is the one that decides what a second thread gains
+// (journal: docs/notes/2026-12-code-comment-figures.md).
 #include "libdem/engine/neighbor/neighbor_list.hpp"
 #include "libdem/engine/parallel/team.hpp"
 #include "libdem/engine/simd/lanes.hpp"
@@ -55,7 +51,8 @@ public:
         r.entries.clear();
         for (std::size_t b = blocks.begin; b < blocks.end; ++b) {
             // Most blocks read only their own thread's records: a restart after a rebalance
-            // then lists a thread's imports in a few us instead of a scan of all its entries.
+            // then lists a thread's imports from the blocks along its seams alone instead of a
+            // scan of all its entries.
             const NeighborList::Span span = list.blockNeighborSpan(b);
             if (span.lowest >= own.begin && span.highest < own.end) continue;
             const std::uint32_t first = list.blockStart(b);

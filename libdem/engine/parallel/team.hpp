@@ -1,10 +1,10 @@
 #pragma once
 // What the threads of one OpenMP team need to run many time steps inside one parallel region:
 // the static split of the work, a split that follows the threads' measured speeds, and a barrier
-// that costs one cache-line exchange. An OpenMP
-// region costs about ten such exchanges (2.9 us against 0.3 us for this barrier on a 2-vCPU
-// EPYC VM, where a line took 100 to 450 ns to go there and back), which at N = 8192 was a tenth
-// of a step.
+// that costs one cache-line exchange. Entering and leaving an OpenMP region costs many such
+// exchanges, a share of a step that shows in a system that fits in the caches; one region for a
+// run of steps, with this barrier once a step, keeps that share small (journal:
+// docs/notes/2026-12-code-comment-figures.md).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -132,11 +132,10 @@ private:
 };
 
 /// The threads' busy times over two windows in a row, so that the split moves only for an
-/// imbalance that lasts. On a shared VM about one window of 16 steps in a few dozen catches a blip
-/// (one thread 20 to 40 % slower for a moment), and moving the split halfway towards it left the
-/// threads unbalanced the other way until the next look: at N = 8192 a third of the looks moved
-/// the split, and a split fixed at where it settled ran 3 % faster. Every thread of a team keeps an
-/// identical copy and feeds it identical times.
+/// imbalance that lasts. On a shared VM a window now and then catches a blip (one thread much
+/// slower for a moment), and moving the split halfway towards it leaves the threads unbalanced the
+/// other way until the next look: a split that chases blips runs slower than one that stays put.
+/// Every thread of a team keeps an identical copy and feeds it identical times.
 class SustainedImbalance {
 public:
     /// The busy times of the window just ended. Returns them added to those of the window before
@@ -193,7 +192,7 @@ private:
         std::atomic<std::uint64_t> value{0};
     };
     static void waitFor(std::atomic<std::uint64_t>& other, std::uint64_t epoch) {
-        constexpr int kSpins = 4096; // ~70 us at 18 ns a pause: longer than a step's imbalance
+        constexpr int kSpins = 4096; // a spin outlasts a step's usual imbalance; longer waits sleep
         for (int spin = 0; spin < kSpins; ++spin) {
             if (other.load(std::memory_order_acquire) >= epoch) return;
 #if defined(__x86_64__) || defined(__i386__)

@@ -96,8 +96,8 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
         by_id_[m] = static_cast<std::uint32_t>(m);
     kick_factors_ = kickFactors(particles_, box_.dt());
     // Room for a team's halos beyond the kernel positions (RecordHalo), reserved before the
-    // first gather: growing the array later moves every record (100 ms at N = 524288 on this VM),
-    // and untouched room costs no memory.
+    // first gather: growing the array later would move every record in the middle of a run, and
+    // untouched room costs no memory.
     records_.reserve(particles_.size() + simd::kLanes + particles_.size() / 8 + 4096);
     rebuildList();
 }

@@ -125,9 +125,9 @@ private:
     /// Steps between two looks at the threads' speeds.
     static constexpr std::int64_t kBalanceSteps = 16;
     /// Reach refresh (NeighborList::refreshReach) inside a team run: once the reach bound has
-    /// grown to kReachRefreshApproach (d0), and at least kReachRefreshMinSteps apart. Measured
-    /// (one thread, N = 8192, interleaved against the same build without it): 2.5 to 7 % faster
-    /// from a relaxed state at rate 1e-4, 2 to 4 % sheared; within that from 0.002 to 0.02.
+    /// grown to kReachRefreshApproach (d0), and at least kReachRefreshMinSteps apart. A refresh
+    /// changes no bit, only which slots are read; thresholds from a fifth of this one to twice it
+    /// gained alike (journal: docs/notes/2026-12-performance-experiments.md, "The reach refresh").
     static constexpr double kReachRefreshApproach = 0.01;
     static constexpr std::int64_t kReachRefreshMinSteps = 8;
     /// Before using particles_: take over what a caller changed through particles().

@@ -21,8 +21,9 @@ using Reg = double __attribute__((vector_size(8 * sizeof(double))));
 using RegMask = std::int64_t __attribute__((vector_size(8 * sizeof(std::int64_t))));
 
 /// Lanes per block: two registers' worth. The pair law is a long chain of dependent operations
-/// (about 190 cycles from the neighbour index to the accumulated force), so one register's worth
-/// of pairs leaves the core waiting; two independent halves evaluated side by side keep it busy.
+/// (from the neighbour index through the loads, the square root and the divisions to the
+/// accumulated force), so one register's worth of pairs leaves the core waiting; two independent
+/// halves evaluated side by side keep it busy.
 inline constexpr int kLanes = 16;
 
 /// Result of comparing two VecD: all bits set in a lane where the comparison holds.
