@@ -645,7 +645,7 @@ is the whole command. These machines are noisy: compare within a row.
                 "thread and back. On this shared VM the state changes within seconds; both thread counts are\n"
                 "interleaved in every repetition, so the two rows of a case saw the same machine.\n\n")
         f.write("## From a configuration LAMMPS prepared (dry, phi = 0.80, rate 1e-4)\n\n"
-                "`../shared/peers/lammps-shear2d.in` with 20000 relaxation steps, then `write_data`: the particles are\n"
+                "`bench/performance/lammps-shear2d.in` with 20000 relaxation steps, then `write_data`: the particles are\n"
                 "in LAMMPS's random creation order (the configurations above are numbered in spatial order by\n"
                 "dem-sim's preparation).\n\n"
                 "| threads | LAMMPS loop ps/s | dem-sim loop ps/s | ratio |\n|---|---|---|---|\n")
@@ -667,7 +667,7 @@ is the whole command. These machines are noisy: compare within a row.
                 "memory is what grows, not the work. *Tile 4 times*: the force evaluation tile by tile (512 particles,\n"
                 "consecutive in kernel order), each tile evaluated 4 times in a row, per evaluation: the best case of\n"
                 "temporal blocking (several steps over one part of the box while its data are in cache), before\n"
-                "any bookkeeping such a scheme needs (docs/architecture.md, \"Temporal blocking, measured\").\n"
+                "any bookkeeping such a scheme needs (docs/notes/2026-12-performance-experiments.md, \"Temporal blocking, measured\").\n"
                 "*LAMMPS*: stock LAMMPS on one rank, the relaxed files, the same\n"
                 "marginal cost, interleaved with dem-sim's runs in each repetition. Each repetition goes round all\n"
                 f"the sizes, relaxed and sheared, in turn (best of {reps} per entry), so that a slow phase of the\n"
