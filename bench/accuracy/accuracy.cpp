@@ -7,8 +7,8 @@
 // Sections: collision (binary spring-dashpot collision against the closed form), energy (drift of
 // an undamped frictionless system), timestep (sheared observables against a dt = 2.5e-4
 // reference), skin (rebuilds and cost), size (statistical error of sigma_xy against N).
-#include "libdem/protocol/preparation.hpp"
 #include "libdem/engine/sim/simulation.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <chrono>
 #include <cmath>

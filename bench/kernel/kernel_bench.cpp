@@ -15,8 +15,8 @@
 // moving its data. A fourth line times the force evaluation tile by tile, each tile evaluated 4
 // times in a row (the best case of temporal blocking: the data of a tile in cache).
 #include "libdem/engine/contact/pair_kernel.hpp"
-#include "libdem/format/lammps_data.hpp"
 #include "libdem/engine/sim/simulation.hpp"
+#include "libdem/format/lammps_data.hpp"
 
 #include <algorithm>
 #include <chrono>

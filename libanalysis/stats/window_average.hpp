@@ -10,7 +10,7 @@ namespace dem::analysis {
 
 struct WindowAverage {
     std::string name;
-    double mean = 0.0;    ///< NaN without samples
+    double mean = 0.0; ///< NaN without samples
     std::size_t samples = 0;
 };
 

@@ -97,8 +97,8 @@ constexpr KeyScope kStored = KeyScope::Stored, kInvocation = KeyScope::Invocatio
 
 /// A row for a key stored as `Stored` (int64, double or string) in the field `access(p)` returns.
 template <class Stored, class Access>
-ParameterSpec key(const char* name, const char* default_text, const char* unit,
-                  const char* meaning, ChangeRule rule, KeyScope scope, Access access) {
+ParameterSpec key(const char* name, const char* default_text, const char* unit, const char* meaning,
+                  ChangeRule rule, KeyScope scope, Access access) {
     return {name,
             default_text,
             unit,
@@ -121,79 +121,109 @@ const std::vector<ParameterSpec>& parameterTable() {
     // The stored keys' order is the order of /parameters and of the checkpoints' text: append new
     // keys at the end of their scope (a file's text is read by key, but its bytes follow this).
     static const std::vector<ParameterSpec> table = {
-        key<I>("N", "8192", "-",
-               "disks, a 50:50 mixture of diameters d0 and diameter-ratio d0, mass proportional "
-               "to area",
-               kFixed, kStored, [](RunParameters& p) -> auto& { return p.n; }),
-        key<double>("phi", "0.80", "-", "packing fraction of the prepared square box", kFixed,
-                    kStored, [](RunParameters& p) -> auto& { return p.phi; }),
-        key<double>("diameter-ratio", "1.4", "-", "large/small diameter", kFixed, kStored,
-                    [](RunParameters& p) -> auto& { return p.diameter_ratio; }),
-        key<I>("seed", "1", "-", "random placement seed", kFixed, kStored, [](RunParameters& p) -> auto& { return p.seed; }),
-        key<double>("relax-ke", "1e-8", "kn d0^2",
-                    "the preparation ends when the kinetic energy per particle sum m v^2 / 2N "
-                    "falls below this",
-                    kFree, kStored, [](RunParameters& p) -> auto& { return p.relax_ke; }),
-        key<double>("relax-drag", "0.5", "m0 sqrt(kn/m0)",
-                    "viscous drag -relax-drag v during the preparation (LAMMPS fix viscous)", kFree,
-                    kStored, [](RunParameters& p) -> auto& { return p.relax_drag; }),
-        key<I>("relax-max-steps", "2000000", "steps",
-               "the preparation gives up after this many steps", kFree, kStored,
-               [](RunParameters& p) -> auto& { return p.relax_max_steps; }),
-        key<S>("from-lammps", "", "path",
-               "start from this LAMMPS data file (atom_style sphere) instead of preparing", kFixed,
-               kStored, [](RunParameters& p) -> auto& { return p.from_lammps; }),
-        key<double>("kn", "1", "kn", "normal spring constant", kRecorded, kStored,
-                    [](RunParameters& p) -> auto& { return p.contact.kn; }),
-        key<double>("kt", "1", "kn", "tangential spring constant", kRecorded, kStored,
-                    [](RunParameters& p) -> auto& { return p.contact.kt; }),
-        key<double>("mu", "1", "-", "interparticle friction coefficient mu_p", kRecorded, kStored,
-                    [](RunParameters& p) -> auto& { return p.contact.mu; }),
-        key<double>("gamma-n", "1", "sqrt(kn/m0)", "normal damping rate, eta_n = m_red gamma_n",
-                    kRecorded, kStored, [](RunParameters& p) -> auto& { return p.contact.gamma_n; }),
-        key<double>("attraction", "0", "-",
-                    "a: attraction range and depth, f_c = a kn d0 (paper: 1e-5, 1e-4, 1e-3)",
-                    kRecorded, kStored, [](RunParameters& p) -> auto& { return p.contact.attraction; }),
-        key<double>("shear-rate", "1e-4", "sqrt(kn/m0)",
-                    "imposed shear rate (flow along x, gradient along y)", kRecorded, kStored,
-                    [](RunParameters& p) -> auto& { return p.shear_rate; }),
-        key<double>("strain", "10", "-", "target accumulated strain of the shear run", kFree,
-                    kStored, [](RunParameters& p) -> auto& { return p.strain; }),
-        key<I>("steps", "-1", "steps",
-               "target shear steps, a total for the run; -1 derives them from strain", kFree,
-               kStored, [](RunParameters& p) -> auto& { return p.steps; }),
-        key<double>("dt", "2.5e-3", "sqrt(m0/kn)", "time step", kFixed, kStored, [](RunParameters& p) -> auto& { return p.dt; }),
-        key<double>("skin", "0.3", "d0",
-                    "Verlet skin, measured in the frame that shears with the box; changes the "
-                    "cost, the result only to round-off. From 32768 disks on, the largest skin: "
-                    "each list's skin follows how long the last list lived",
-                    kFree, kStored, [](RunParameters& p) -> auto& { return p.skin; }),
-        key<double>("overlap-guard", "0.6", "-",
-                    "stop when a sampled overlap exceeds this fraction of d_ij; 0: off", kFree,
-                    kStored, [](RunParameters& p) -> auto& { return p.overlap_guard; }),
-        key<I>("sample-interval", "1000", "steps", "steps between observable samples", kFree,
-               kStored, [](RunParameters& p) -> auto& { return p.sample_interval; }),
-        key<I>("frame-interval", "0", "steps",
-               "steps between snapshot frames; 0: the first and last only", kFree, kStored,
-               [](RunParameters& p) -> auto& { return p.frame_interval; }),
-        key<double>("window-start", "8", "-", "start of the strain window of the averages", kFree,
-                    kStored, [](RunParameters& p) -> auto& { return p.window_start; }),
-        key<double>("window-end", "10", "-", "end of the strain window of the averages", kFree,
-                    kStored, [](RunParameters& p) -> auto& { return p.window_end; }),
-        key<I>("profile-bins", "0", "-",
-               "bins of the mean-flow profile V_x(y) for the kinetic stress; 0: about 2 d0 wide",
-               kFree, kStored, [](RunParameters& p) -> auto& { return p.profile_bins; }),
-        key<I>("checkpoint-interval", "0", "steps", "steps between checkpoints; 0: off", kFree,
-               kStored, [](RunParameters& p) -> auto& { return p.checkpoint_interval; }),
-        key<double>("checkpoint-strain", "0", "-", "strain between checkpoints; 0: off", kFree,
-                    kStored, [](RunParameters& p) -> auto& { return p.checkpoint_strain; }),
-        key<double>("checkpoint-wall", "600", "s", "wall-clock seconds between checkpoints; 0: off",
-                    kFree, kStored, [](RunParameters& p) -> auto& { return p.checkpoint_wall; }),
-        key<I>("threads", "1", "-", "OpenMP threads (results are bitwise independent of it)",
-               kFree, kInvocation, [](RunParameters& p) -> auto& { return p.threads; }),
-        key<S>("out", "run.h5", "path",
-               "output run file; an existing one is never replaced unless --overwrite is given",
-               kFree, kInvocation, [](RunParameters& p) -> auto& { return p.out; }),
+        key<I>(
+            "N", "8192", "-",
+            "disks, a 50:50 mixture of diameters d0 and diameter-ratio d0, mass proportional "
+            "to area",
+            kFixed, kStored, [](RunParameters & p) -> auto& { return p.n; }),
+        key<double>(
+            "phi", "0.80", "-", "packing fraction of the prepared square box", kFixed, kStored,
+            [](RunParameters & p) -> auto& { return p.phi; }),
+        key<double>(
+            "diameter-ratio", "1.4", "-", "large/small diameter", kFixed, kStored,
+            [](RunParameters & p) -> auto& { return p.diameter_ratio; }),
+        key<I>(
+            "seed", "1", "-", "random placement seed", kFixed, kStored,
+            [](RunParameters & p) -> auto& { return p.seed; }),
+        key<double>(
+            "relax-ke", "1e-8", "kn d0^2",
+            "the preparation ends when the kinetic energy per particle sum m v^2 / 2N "
+            "falls below this",
+            kFree, kStored, [](RunParameters & p) -> auto& { return p.relax_ke; }),
+        key<double>(
+            "relax-drag", "0.5", "m0 sqrt(kn/m0)",
+            "viscous drag -relax-drag v during the preparation (LAMMPS fix viscous)", kFree,
+            kStored, [](RunParameters & p) -> auto& { return p.relax_drag; }),
+        key<I>(
+            "relax-max-steps", "2000000", "steps", "the preparation gives up after this many steps",
+            kFree, kStored, [](RunParameters & p) -> auto& { return p.relax_max_steps; }),
+        key<S>(
+            "from-lammps", "", "path",
+            "start from this LAMMPS data file (atom_style sphere) instead of preparing", kFixed,
+            kStored, [](RunParameters & p) -> auto& { return p.from_lammps; }),
+        key<double>(
+            "kn", "1", "kn", "normal spring constant", kRecorded, kStored,
+            [](RunParameters & p) -> auto& { return p.contact.kn; }),
+        key<double>(
+            "kt", "1", "kn", "tangential spring constant", kRecorded, kStored,
+            [](RunParameters & p) -> auto& { return p.contact.kt; }),
+        key<double>(
+            "mu", "1", "-", "interparticle friction coefficient mu_p", kRecorded, kStored,
+            [](RunParameters & p) -> auto& { return p.contact.mu; }),
+        key<double>(
+            "gamma-n", "1", "sqrt(kn/m0)", "normal damping rate, eta_n = m_red gamma_n", kRecorded,
+            kStored, [](RunParameters & p) -> auto& { return p.contact.gamma_n; }),
+        key<double>(
+            "attraction", "0", "-",
+            "a: attraction range and depth, f_c = a kn d0 (paper: 1e-5, 1e-4, 1e-3)", kRecorded,
+            kStored, [](RunParameters & p) -> auto& { return p.contact.attraction; }),
+        key<double>(
+            "shear-rate", "1e-4", "sqrt(kn/m0)",
+            "imposed shear rate (flow along x, gradient along y)", kRecorded, kStored,
+            [](RunParameters & p) -> auto& { return p.shear_rate; }),
+        key<double>(
+            "strain", "10", "-", "target accumulated strain of the shear run", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.strain; }),
+        key<I>(
+            "steps", "-1", "steps",
+            "target shear steps, a total for the run; -1 derives them from strain", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.steps; }),
+        key<double>(
+            "dt", "2.5e-3", "sqrt(m0/kn)", "time step", kFixed, kStored,
+            [](RunParameters & p) -> auto& { return p.dt; }),
+        key<double>(
+            "skin", "0.3", "d0",
+            "Verlet skin, measured in the frame that shears with the box; changes the "
+            "cost, the result only to round-off. From 32768 disks on, the largest skin: "
+            "each list's skin follows how long the last list lived",
+            kFree, kStored, [](RunParameters & p) -> auto& { return p.skin; }),
+        key<double>(
+            "overlap-guard", "0.6", "-",
+            "stop when a sampled overlap exceeds this fraction of d_ij; 0: off", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.overlap_guard; }),
+        key<I>(
+            "sample-interval", "1000", "steps", "steps between observable samples", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.sample_interval; }),
+        key<I>(
+            "frame-interval", "0", "steps",
+            "steps between snapshot frames; 0: the first and last only", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.frame_interval; }),
+        key<double>(
+            "window-start", "8", "-", "start of the strain window of the averages", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.window_start; }),
+        key<double>(
+            "window-end", "10", "-", "end of the strain window of the averages", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.window_end; }),
+        key<I>(
+            "profile-bins", "0", "-",
+            "bins of the mean-flow profile V_x(y) for the kinetic stress; 0: about 2 d0 wide",
+            kFree, kStored, [](RunParameters & p) -> auto& { return p.profile_bins; }),
+        key<I>(
+            "checkpoint-interval", "0", "steps", "steps between checkpoints; 0: off", kFree,
+            kStored, [](RunParameters & p) -> auto& { return p.checkpoint_interval; }),
+        key<double>(
+            "checkpoint-strain", "0", "-", "strain between checkpoints; 0: off", kFree, kStored,
+            [](RunParameters & p) -> auto& { return p.checkpoint_strain; }),
+        key<double>(
+            "checkpoint-wall", "600", "s", "wall-clock seconds between checkpoints; 0: off", kFree,
+            kStored, [](RunParameters & p) -> auto& { return p.checkpoint_wall; }),
+        key<I>(
+            "threads", "1", "-", "OpenMP threads (results are bitwise independent of it)", kFree,
+            kInvocation, [](RunParameters & p) -> auto& { return p.threads; }),
+        key<S>(
+            "out", "run.h5", "path",
+            "output run file; an existing one is never replaced unless --overwrite is given", kFree,
+            kInvocation, [](RunParameters & p) -> auto& { return p.out; }),
     };
     return table;
 }
@@ -270,8 +300,9 @@ po::options_description parameterOptions(const std::string& caption, KeyScope sc
         if (spec.scope != scope) continue;
         const std::string help = std::string(spec.meaning) + " [" + spec.unit + "]";
         o.add_options()(spec.name,
-                        po::value<std::string>()->default_value(spec.default_text)->value_name(
-                            spec.type == 2 ? "TEXT" : "NUMBER"),
+                        po::value<std::string>()
+                            ->default_value(spec.default_text)
+                            ->value_name(spec.type == 2 ? "TEXT" : "NUMBER"),
                         help.c_str());
     }
     return o;

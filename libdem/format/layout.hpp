@@ -11,8 +11,10 @@ namespace dem::layout {
 inline const char* const kFrameStep = "/particles/all/position/step";
 inline const char* const kFrameTime = "/particles/all/position/time";
 inline constexpr int kStateColumns = 8; // x y vx vy omega fx fy torque
-inline constexpr int kBoxColumns = 8;   // lx ly xlo ylo shear_rate dt reference_offset reference_strain
-inline constexpr std::size_t kTextWidth = 4096; // bytes per parameters text or event detail (NUL included)
+inline constexpr int kBoxColumns =
+    8; // lx ly xlo ylo shear_rate dt reference_offset reference_strain
+inline constexpr std::size_t kTextWidth =
+    4096; // bytes per parameters text or event detail (NUL included)
 
 /// Time-dependent frame elements: name under /particles/all and trailing shape (N = 0 marker).
 struct FrameElement {
@@ -20,9 +22,9 @@ struct FrameElement {
     int width; ///< values per particle; 0 for a box element of fixed shape
 };
 inline const FrameElement kParticleElements[] = {{"position", 3}, {"velocity", 3}, {"force", 3},
-                                          {"omega", 1},    {"torque", 1},   {"pressure", 1}};
+                                                 {"omega", 1},    {"torque", 1},   {"pressure", 1}};
 inline const char* const kBoxElements[] = {"box/edges", "box/lees_edwards/offset",
-                                    "box/lees_edwards/shear_velocity"};
+                                           "box/lees_edwards/shear_velocity"};
 inline const char* const kCheckpointDoubles[] = {"time", "strain"};
 inline const char* const kEventStrings[] = {"wall_clock", "kind", "detail"};
 

@@ -18,7 +18,6 @@ void writeParameter(hid_t group, const NamedParameter& p) {
     std::visit([&](const auto& v) { h5::writeAttribute(group, p.name, v); }, p.value);
 }
 
-
 /// Schema 1.1: the neighbour list of each checkpoint.
 void createNeighborListSeries(hid_t checkpoints, std::size_t n) {
     h5::Series::create(checkpoints, "list_build_step", H5T_NATIVE_INT64, {}, 64);

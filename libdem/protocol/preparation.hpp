@@ -4,9 +4,9 @@
 // run) by damped dynamics with an extra viscous force -drag v (LAMMPS fix viscous), until the
 // kinetic energy per particle sum m v^2 / 2N falls below the threshold (paper: 1e-8 kn d0^2).
 #include "libdem/core/lees_edwards_box.hpp"
-#include "libdem/engine/neighbor/neighbor_list.hpp"
 #include "libdem/core/model_parameters.hpp"
 #include "libdem/core/particles.hpp"
+#include "libdem/engine/neighbor/neighbor_list.hpp"
 
 #include <cstdint>
 #include <functional>

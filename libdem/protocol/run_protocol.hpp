@@ -1,9 +1,9 @@
 #pragma once
 // The protocol of a run: initial state (prepared or from a LAMMPS data file), set-up forces, shear
-// steps to the target with sampling, frames and checkpoints written to the run file (fresh_run.cpp);
-// restart from a checkpoint, in place or into a branch (restart_run.cpp); verification of a file by
-// replay (verify_run.cpp). dem-sim is a thin command-line shell around these functions; what a run
-// measured is read back from its file by libanalysis.
+// steps to the target with sampling, frames and checkpoints written to the run file
+// (fresh_run.cpp); restart from a checkpoint, in place or into a branch (restart_run.cpp);
+// verification of a file by replay (verify_run.cpp). dem-sim is a thin command-line shell around
+// these functions; what a run measured is read back from its file by libanalysis.
 #include "libdem/core/observables.hpp"
 #include "libdem/core/run_parameters.hpp"
 #include "libdem/format/records.hpp"

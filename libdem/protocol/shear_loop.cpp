@@ -3,8 +3,8 @@
 #include "libdem/engine/contact/contact_time.hpp"
 
 #include <chrono>
-#include <sstream>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -31,8 +31,8 @@ void ShearLoop::run(std::int64_t target) {
         const bool frame = isFrameStep(step, target);
         const bool sample = isSampleStep(step, target);
         // A step watched only for progress, the wall clock or the signal runs with the quiet
-        // ones (the same bits): Simulation::step() would run it outside the team, which cost
-        // two threads 170 us against 67 us for a team step at N = 8192.
+        // ones (the same bits): Simulation::step() would run it outside the team of threads,
+        // at several times a team step's cost (docs/notes/2026-12-code-comment-figures.md).
         const std::int64_t quiet = step - sim_.stepCount() - (sample ? 1 : 0);
         if (quiet > 0) {
             sim_.advance(quiet);
@@ -80,8 +80,6 @@ void ShearLoop::run(std::int64_t target) {
     report_.last = sim_.observables();
 }
 
-
-
 void runGuarded(ShearLoop& loop, RunFileWriter& writer, Simulation& sim, std::int64_t target) {
     try {
         try {
@@ -118,6 +116,5 @@ void warnAboutTimeStep(const Simulation& sim, const RunParameters& params, const
         if (hooks.warn) hooks.warn(m.str());
     }
 }
-
 
 } // namespace dem

@@ -14,8 +14,9 @@ Frame frameOf(const Simulation& sim);
 /// The current state, springs and neighbour list as a checkpoint of a segment run with `params`
 /// (its frame and sample counts are the writer's).
 Checkpoint checkpointOf(const Simulation& sim, const RunParameters& params);
-/// A Simulation continuing `cp` with `params` in `box` (cp's box, possibly at another rate or step):
-/// its neighbour list and springs restored, so that it sums forces as the run that wrote `cp`.
+/// A Simulation continuing `cp` with `params` in `box` (cp's box, possibly at another rate or
+/// step): its neighbour list and springs restored, so that it sums forces as the run that wrote
+/// `cp`.
 Simulation restore(const Checkpoint& cp, const RunParameters& params, const LeesEdwardsBox& box);
 
 } // namespace dem

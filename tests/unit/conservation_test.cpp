@@ -2,8 +2,8 @@
 // energy (with its dt^2 scaling), time reversibility, and bitwise independence of the thread count.
 #include "dem_test_support.hpp"
 
-#include "libdem/protocol/preparation.hpp"
 #include "libdem/engine/sim/simulation.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

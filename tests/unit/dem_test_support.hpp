@@ -3,8 +3,8 @@
 // Units d0 = m0 = kn = 1; a disk of diameter d has mass d^2 unless a mass is given.
 #include "libdem/core/lees_edwards_box.hpp"
 #include "libdem/core/model_parameters.hpp"
-#include "libdem/engine/sim/simulation.hpp"
 #include "libdem/core/particles.hpp"
+#include "libdem/engine/sim/simulation.hpp"
 
 #include <omp.h>
 

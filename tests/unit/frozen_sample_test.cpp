@@ -1,8 +1,8 @@
 // The frozen sample of schema 1.0 (tests/data/run-schema-1.0.h5, made once by
 // tests/data/make-frozen-sample.sh) must be readable by every later dem2d: frames, observables,
 // checkpoints, events and parameters, and its checkpoints must still restart.
-#include "libdem/format/run_file.hpp"
 #include "libdem/engine/sim/simulation.hpp"
+#include "libdem/format/run_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // bench/hardcases/run-heavy.sh runs the same scenes at N = 8192).
 #include "dem_test_support.hpp"
 
-#include "libdem/protocol/preparation.hpp"
 #include "libdem/engine/sim/simulation.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,12 +4,12 @@
 #include "dem_test_support.hpp"
 
 #include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/particles.hpp"
 #include "libdem/engine/contact/force_field.hpp"
 #include "libdem/engine/integrate/velocity_verlet.hpp"
 #include "libdem/engine/neighbor/hilbert_curve.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
 #include "libdem/engine/neighbor/skin_policy.hpp"
-#include "libdem/core/particles.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The preparation protocol: random placement, damped relaxation of the purely repulsive system
 // to KE/N < threshold, from rest, in mechanical equilibrium.
-#include "libdem/protocol/preparation.hpp"
 #include "libdem/engine/sim/simulation.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,8 +5,8 @@
 // continues.
 #include "dem_test_support.hpp"
 
-#include "libdem/format/run_file.hpp"
 #include "libdem/engine/neighbor/skin_policy.hpp"
+#include "libdem/format/run_file.hpp"
 #include "libdem/protocol/preparation.hpp"
 #include "libdem/protocol/state_exchange.hpp"
 

@@ -30,8 +30,7 @@ int run(Tool& tool, int argc, char** argv, const std::function<int(po::variables
             return 0;
         }
         if (vm.count("version")) {
-            std::cout << tool.name << " (dem2d) " << DEM_VERSION << " (" << DEM_BUILD_TYPE
-                      << ")\n";
+            std::cout << tool.name << " (dem2d) " << DEM_VERSION << " (" << DEM_BUILD_TYPE << ")\n";
             return 0;
         }
         po::notify(vm);
@@ -49,7 +48,8 @@ int run(Tool& tool, int argc, char** argv, const std::function<int(po::variables
 }
 
 std::ofstream createOutput(const std::string& path) {
-    if (std::filesystem::exists(path)) throw std::runtime_error(path + ": exists; refusing to overwrite");
+    if (std::filesystem::exists(path))
+        throw std::runtime_error(path + ": exists; refusing to overwrite");
     std::ofstream out(path);
     if (!out) throw std::runtime_error(path + ": cannot write");
     return out;

@@ -9,9 +9,9 @@
 #include <iostream>
 
 int main(int argc, char** argv) {
-    dem::tool::Tool t{
-        "dem-export", "dem-export FILE.h5 [--frame K|last] [--format csv|lammps-data] [--out PATH]",
-        "One stored frame of a run file as a CSV table or a LAMMPS data file."};
+    dem::tool::Tool t{"dem-export",
+                      "dem-export FILE.h5 [--frame K|last] [--format csv|lammps-data] [--out PATH]",
+                      "One stored frame of a run file as a CSV table or a LAMMPS data file."};
     std::string file, frame_arg = "last", format = "csv", out_path;
     t.options.add_options()("file", po::value(&file), "run file written by dem-sim")(
         "frame", po::value(&frame_arg)->default_value(frame_arg),
@@ -38,8 +38,7 @@ int main(int argc, char** argv) {
         }
         dem::RunFileReader reader(file);
         if (reader.frameCount() == 0) throw std::runtime_error(file + ": holds no frames");
-        const std::size_t k =
-            index < 0 ? reader.frameCount() - 1 : static_cast<std::size_t>(index);
+        const std::size_t k = index < 0 ? reader.frameCount() - 1 : static_cast<std::size_t>(index);
         const dem::Frame fr = reader.frame(k);
         std::ofstream file_out;
         if (!out_path.empty()) file_out = dem::tool::createOutput(out_path);

@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
                 const dem::Event& e = events[k];
                 // A detail is stored as JSON text; one that does not parse (a damaged file, or
                 // a file whose writer cut a long detail) is given as the text it is.
-                dem::Json detail = dem::Json::parse(e.detail.empty() ? "{}" : e.detail, nullptr,
-                                                    false);
+                dem::Json detail =
+                    dem::Json::parse(e.detail.empty() ? "{}" : e.detail, nullptr, false);
                 if (detail.is_discarded()) detail = e.detail;
                 out.push_back({{"index", k},
                                {"step", e.step},

@@ -37,7 +37,8 @@ std::string readScene(const std::string& path) {
 std::string recordedKeys() {
     std::string keys;
     for (const dem::ParameterSpec& spec : dem::parameterTable())
-        if (spec.rule == dem::ChangeRule::Recorded) keys += (keys.empty() ? "" : ", ") + std::string(spec.name);
+        if (spec.rule == dem::ChangeRule::Recorded)
+            keys += (keys.empty() ? "" : ", ") + std::string(spec.name);
     return keys;
 }
 
@@ -124,11 +125,10 @@ int main(int argc, char** argv) {
         "keys", po::bool_switch(&keys), "print the scene keys as a Markdown table and exit")(
         "quiet,q", po::bool_switch(&quiet), "no progress output");
     const std::string units = " (units: d0, m0, kn, sqrt(m0/kn))";
-    const po::options_description scene =
-        dem::parameterOptions("Scene keys (scene file `key = value`, or --key value)" + units,
-                              dem::KeyScope::Stored);
-    const po::options_description invocation =
-        dem::parameterOptions("Invocation keys (not part of the run's physics)", dem::KeyScope::Invocation);
+    const po::options_description scene = dem::parameterOptions(
+        "Scene keys (scene file `key = value`, or --key value)" + units, dem::KeyScope::Stored);
+    const po::options_description invocation = dem::parameterOptions(
+        "Invocation keys (not part of the run's physics)", dem::KeyScope::Invocation);
     t.options.add(scene).add(invocation);
     t.positional.add("scene", 1);
 
@@ -189,10 +189,12 @@ int main(int argc, char** argv) {
             if (!restart_file.empty()) {
                 dem::RestartRequest req;
                 req.file = restart_file;
-                if (from_checkpoint >= 0) req.checkpoint = static_cast<std::size_t>(from_checkpoint);
+                if (from_checkpoint >= 0)
+                    req.checkpoint = static_cast<std::size_t>(from_checkpoint);
                 req.record_changes = record_change;
                 req.threads = params.threads;
-                if (std::find(given.begin(), given.end(), "out") != given.end()) req.out = params.out;
+                if (std::find(given.begin(), given.end(), "out") != given.end())
+                    req.out = params.out;
                 for (const std::string& key : given)
                     if (dem::parameterSpec(key).scope == dem::KeyScope::Stored)
                         req.set[key] = dem::parameterSpec(key).get(params);

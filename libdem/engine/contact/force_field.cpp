@@ -1,8 +1,8 @@
 #include "libdem/engine/contact/force_field.hpp"
 
 #include "libdem/engine/contact/pair_kernel.hpp"
-#include "libdem/engine/parallel/team.hpp"
 #include "libdem/engine/neighbor/overwrite_buffer.hpp"
+#include "libdem/engine/parallel/team.hpp"
 
 #include <omp.h>
 

@@ -2,11 +2,11 @@
 // Chooses, once at set-up, the compiled pair kernel for the effects a scene uses (attraction,
 // damping, friction) and runs it. Nothing is decided per pair.
 #include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/model_parameters.hpp"
+#include "libdem/core/particles.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
 #include "libdem/engine/observe/virial_sample.hpp"
-#include "libdem/core/model_parameters.hpp"
 #include "libdem/engine/simd/lanes.hpp"
-#include "libdem/core/particles.hpp"
 
 #include <cstddef>
 #include <string>

@@ -9,13 +9,13 @@
 // factor), so momentum is conserved to the last bit. Each particle sums its own force in its row
 // order and writes no one else's: no scatter, no atomics, and bitwise independence of the thread
 // count.
-#include "libdem/engine/simd/lane_separation.hpp"
 #include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/particles.hpp"
 #include "libdem/engine/contact/contact_law.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
 #include "libdem/engine/observe/virial_sample.hpp"
+#include "libdem/engine/simd/lane_separation.hpp"
 #include "libdem/engine/simd/lanes.hpp"
-#include "libdem/core/particles.hpp"
 
 namespace dem::contact {
 

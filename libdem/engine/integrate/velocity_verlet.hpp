@@ -3,9 +3,9 @@
 // v += (dt/2) f/m; x += dt v; omega += (dt/2) tau/I before the force evaluation, and
 // v += (dt/2) f/m; omega += (dt/2) tau/I after it. I = m r^2 / 2. Units: sqrt(m0/kn) for dt.
 #include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/particles.hpp"
 #include "libdem/engine/neighbor/sheared_displacement.hpp"
 #include "libdem/engine/simd/lanes.hpp"
-#include "libdem/core/particles.hpp"
 
 #include <cstddef>
 #include <vector>

@@ -17,9 +17,9 @@
 #include "libdem/core/contact_record.hpp"
 #include "libdem/core/lees_edwards_box.hpp"
 #include "libdem/core/neighbor_list_record.hpp"
+#include "libdem/core/particles.hpp"
 #include "libdem/engine/neighbor/sheared_displacement.hpp"
 #include "libdem/engine/simd/lanes.hpp"
-#include "libdem/core/particles.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,8 +2,8 @@
 // again from the positions of a step, so that the slots it reads follow the displacements since
 // then instead of those since the build. Units d0; a gap is r - l_ij, negative for a pair that
 // interacts.
-#include "libdem/engine/simd/lane_separation.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
+#include "libdem/engine/simd/lane_separation.hpp"
 
 #include <limits>
 

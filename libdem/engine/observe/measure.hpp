@@ -3,9 +3,9 @@
 // and the pair virials, and the per-particle conservative pressure p_i^(c).
 #include "libdem/core/lees_edwards_box.hpp"
 #include "libdem/core/observables.hpp"
+#include "libdem/core/particles.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
 #include "libdem/engine/observe/virial_sample.hpp"
-#include "libdem/core/particles.hpp"
 
 #include <array>
 #include <cstdint>
@@ -22,10 +22,10 @@ struct FlowProfile {
 /// Number of profile bins a run uses by default: bins about 2 d0 wide.
 int defaultProfileBins(double ly);
 
-/// The observables (core/observables.hpp) from the state after the final half-kick of a sample step and the virials the
-/// pair loop stored at that step.
-/// `visit`: the order in which per-particle terms are summed (storage indices; null: storage
-/// order), so that the sums' bits do not depend on how the particles are stored.
+/// The observables (core/observables.hpp) from the state after the final half-kick of a sample step
+/// and the virials the pair loop stored at that step. `visit`: the order in which per-particle
+/// terms are summed (storage indices; null: storage order), so that the sums' bits do not depend on
+/// how the particles are stored.
 Observables measure(const Particles& p, const LeesEdwardsBox& box, const NeighborList& list,
                     const ParticleVirials& virials, const FlowProfile& profile,
                     const std::uint32_t* visit = nullptr);

@@ -3,6 +3,8 @@
 // with its contact history, and the sampled observables of the last sample step. A time step is
 // kick-drift, wrap, list check, forces (virials only when a sample is due), kick, measurement.
 #include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/model_parameters.hpp"
+#include "libdem/core/particles.hpp"
 #include "libdem/engine/contact/force_field.hpp"
 #include "libdem/engine/integrate/velocity_verlet.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
@@ -11,8 +13,6 @@
 #include "libdem/engine/observe/virial_sample.hpp"
 #include "libdem/engine/parallel/record_halo.hpp"
 #include "libdem/engine/parallel/team.hpp"
-#include "libdem/core/model_parameters.hpp"
-#include "libdem/core/particles.hpp"
 
 #include <cstdint>
 #include <stdexcept>
