@@ -34,6 +34,15 @@ add_test(NAME reader_mutation_fuzz
 add_test(NAME interop_h5py_mdanalysis
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop/check_mdanalysis.py ${PROJECT_BINARY_DIR}
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/interop)
+add_test(NAME parameter_table
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_parameters.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/parameter-table)
+add_test(NAME json_outputs
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_json.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/json-outputs)
+add_test(NAME layers_and_format_alone
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/layers)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 

@@ -44,6 +44,17 @@ void RunParameters::validate() const {
     }
     if (contact.attraction < 0.0 || !std::isfinite(contact.attraction))
         bad("attraction", contact.attraction, "must be >= 0");
+    if (contact.attraction > 0.5)
+        bad("attraction", contact.attraction, "exceeds 0.5: the model is a short-range attraction");
+    if (!(contact.kn > 0.0) || !std::isfinite(contact.kn)) bad("kn", contact.kn, "must be > 0");
+    if (!(contact.kt >= 0.0) || !std::isfinite(contact.kt)) bad("kt", contact.kt, "must be >= 0");
+    if (!(contact.mu >= 0.0) || !std::isfinite(contact.mu)) bad("mu", contact.mu, "must be >= 0");
+    if (!(contact.gamma_n >= 0.0) || !std::isfinite(contact.gamma_n))
+        bad("gamma-n", contact.gamma_n, "must be >= 0");
+    if (contact.mu > 0.0 && contact.kt == 0.0)
+        bad("kt", 0.0,
+            "with mu > 0: Coulomb friction needs a tangential spring (set kt > 0, or mu = 0 for "
+            "frictionless disks)");
     if (!(dt > 0.0) || !std::isfinite(dt)) bad("dt", dt, "must be > 0");
     if (!std::isfinite(shear_rate)) bad("shear-rate", shear_rate, "must be finite");
     if (steps < -1) bad("steps", static_cast<double>(steps), "must be >= 0");

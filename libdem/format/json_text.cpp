@@ -9,24 +9,33 @@ std::string jsonText(const Json& value) {
 }
 
 void fitStringWithin(Json& value, const std::string& key, std::size_t bytes) {
-    std::string text = jsonText(value);
-    if (text.size() <= bytes) return;
+    if (jsonText(value).size() <= bytes) return;
     const std::string original = value.at(key).get<std::string>();
-    std::size_t keep = original.size();
-    while (text.size() > bytes) {
-        const std::size_t excess = text.size() - bytes;
-        if (keep == 0)
-            throw std::length_error("a JSON text of " + std::to_string(text.size()) +
-                                    " bytes cannot be made to fit " + std::to_string(bytes) +
-                                    " by shortening '" + key + "'");
-        // Escaping can make a cut byte cost up to six in the text: cut at least the excess.
-        keep = excess >= keep ? 0 : keep - excess;
-        while (keep > 0 && (static_cast<unsigned char>(original[keep]) & 0xC0) == 0x80)
+    // The longest prefix (at a character boundary) that fits with its mark: escaping makes a
+    // byte's cost in the text anything from one to six bytes, so search rather than subtract.
+    auto boundary = [&](std::size_t keep) {
+        while (keep > 0 && keep < original.size() &&
+               (static_cast<unsigned char>(original[keep]) & 0xC0) == 0x80)
             --keep; // not inside a UTF-8 sequence
-        value[key] = original.substr(0, keep) + " [... " + std::to_string(original.size() - keep) +
-                     " bytes cut]";
-        text = jsonText(value);
+        return keep;
+    };
+    auto cut = [&](std::size_t keep) {
+        return original.substr(0, keep) + " [... " + std::to_string(original.size() - keep) +
+               " bytes cut]";
+    };
+    auto fits = [&](std::size_t keep) {
+        value[key] = cut(keep);
+        return jsonText(value).size() <= bytes;
+    };
+    if (!fits(0))
+        throw std::length_error("a JSON text cannot be made to fit " + std::to_string(bytes) +
+                                " bytes by shortening '" + key + "'");
+    std::size_t lo = 0, hi = original.size(); // fits(lo); the whole does not fit
+    while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        (fits(boundary(mid)) ? lo : hi) = mid;
     }
+    value[key] = cut(boundary(lo));
 }
 
 } // namespace dem

@@ -86,26 +86,23 @@ void requireFinite(double v, const char* name) {
 } // namespace
 
 ForceField::ForceField(const ContactParameters& c, double dt) : params_(c), dt_(dt) {
-    requireFinite(c.kn, "kn");
-    requireFinite(c.kt, "kt");
-    requireFinite(c.mu, "mu");
-    requireFinite(c.gamma_n, "gamma-n");
-    requireFinite(c.attraction, "attraction");
-    if (!(c.kn > 0.0)) throw std::invalid_argument("kn = " + std::to_string(c.kn) + " must be > 0");
-    if (c.kt < 0.0) throw std::invalid_argument("kt = " + std::to_string(c.kt) + " must be >= 0");
-    if (c.mu < 0.0) throw std::invalid_argument("mu = " + std::to_string(c.mu) + " must be >= 0");
-    if (c.gamma_n < 0.0)
-        throw std::invalid_argument("gamma-n = " + std::to_string(c.gamma_n) + " must be >= 0");
-    if (c.attraction < 0.0)
-        throw std::invalid_argument("attraction = " + std::to_string(c.attraction) +
-                                    " must be >= 0");
-    if (c.attraction > 0.5)
-        throw std::invalid_argument("attraction = " + std::to_string(c.attraction) +
-                                    " exceeds 0.5: the model is a short-range attraction");
-    if (c.mu > 0.0 && c.kt == 0.0)
-        throw std::invalid_argument("mu = " + std::to_string(c.mu) +
-                                    " with kt = 0: Coulomb friction needs a tangential spring "
-                                    "(set kt > 0, or mu = 0 for frictionless disks)");
+    // The engine's contract, checked for every caller; a run's parameters were checked with the
+    // user's names before (RunParameters::validate).
+    requireFinite(c.kn, "ContactParameters::kn");
+    requireFinite(c.kt, "ContactParameters::kt");
+    requireFinite(c.mu, "ContactParameters::mu");
+    requireFinite(c.gamma_n, "ContactParameters::gamma_n");
+    requireFinite(c.attraction, "ContactParameters::attraction");
+    auto require = [](bool ok, const std::string& what) {
+        if (!ok) throw std::invalid_argument("ContactParameters::" + what);
+    };
+    require(c.kn > 0.0, "kn = " + std::to_string(c.kn) + " must be > 0");
+    require(c.kt >= 0.0, "kt = " + std::to_string(c.kt) + " must be >= 0");
+    require(c.mu >= 0.0, "mu = " + std::to_string(c.mu) + " must be >= 0");
+    require(c.gamma_n >= 0.0, "gamma_n = " + std::to_string(c.gamma_n) + " must be >= 0");
+    require(c.attraction >= 0.0 && c.attraction <= 0.5,
+            "attraction = " + std::to_string(c.attraction) + " must lie in [0, 0.5]");
+    require(!(c.mu > 0.0 && c.kt == 0.0), "mu > 0 with kt = 0: Coulomb friction needs a spring");
     if (!(dt > 0.0) || !std::isfinite(dt))
         throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
 
