@@ -1,16 +1,37 @@
 find_package(GTest REQUIRED)
-
-file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(dem-unit-tests ${unit_sources})
-target_link_libraries(dem-unit-tests PRIVATE dem analysis GTest::gtest GTest::gtest_main)
-target_compile_definitions(dem-unit-tests PRIVATE
-  DEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  DEM_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
 include(GoogleTest)
+
+# The GoogleTest suites in two layers, each suite named by its layer:
+#   Unit*         tests/unit: no files, no prepared packings, milliseconds each;
+#   Integration*  tests/integration: long runs, prepared packings, run files, or more than ~50 ms.
+# `ctest -L unit`, `-L integration` and `-L system` (the script tests below) select a layer.
 # ctest -j2 runs two test processes at once on two cores: one OpenMP thread each (tests that
-# compare thread counts set them explicitly), and no spinning at barriers.
+# compare thread counts set them explicitly), and no spinning at barriers. gtest_discover_tests
+# splits a list-valued property into its items, so its tests get the two variables as two
+# one-item properties.
 set(DEM_TEST_ENV "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
-gtest_discover_tests(dem-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DEM_TEST_ENV}")
+set(dem_gtest_env ENVIRONMENT OMP_NUM_THREADS=1 ENVIRONMENT_MODIFICATION OMP_WAIT_POLICY=set:PASSIVE)
+foreach(layer unit integration)
+  file(GLOB ${layer}_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  add_executable(dem-${layer}-tests ${${layer}_sources})
+  target_include_directories(dem-${layer}-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(dem-${layer}-tests PRIVATE dem analysis GTest::gtest GTest::gtest_main)
+  target_compile_definitions(dem-${layer}-tests PRIVATE
+    DEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    DEM_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
+  # The label follows the suite's name, wherever its file lives (tests/integration/
+  # skin_policy_test.cpp holds unit suites beside its integration one).
+  gtest_discover_tests(dem-${layer}-tests TEST_FILTER "Unit*" DISCOVERY_TIMEOUT 60
+                       PROPERTIES ${dem_gtest_env} LABELS unit)
+  gtest_discover_tests(dem-${layer}-tests TEST_FILTER "Integration*" DISCOVERY_TIMEOUT 60
+                       PROPERTIES ${dem_gtest_env} LABELS integration)
+  # A suite named by neither layer would be discovered by neither call above, and never run:
+  # listed (a line "Suite."), it fails this test.
+  add_test(NAME ${layer}_suites_are_named_by_layer
+           COMMAND dem-${layer}-tests --gtest_list_tests "--gtest_filter=-Unit*:Integration*")
+  set_tests_properties(${layer}_suites_are_named_by_layer PROPERTIES
+                       FAIL_REGULAR_EXPRESSION "\n[A-Za-z_][A-Za-z0-9_]*\\.\n" LABELS unit)
+endforeach()
 
 # Interoperability and cross-checks that drive the installed tools (system Python: numpy, h5py).
 set(DEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy and h5py (Debian packages)")
@@ -42,3 +63,12 @@ set_tests_properties(${dem_script_tests} PROPERTIES ENVIRONMENT "${DEM_TEST_ENV}
 add_test(NAME portable_build_matches_native
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/portable/check_portable.py ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/portable-build)
+
+# The script tests drive the built tools as a user does: the system layer.
+set(dem_system_tests lammps_crosscheck cli_checks restart_and_crash_safety reader_mutation_fuzz
+    interop_h5py_mdanalysis portable_build_matches_native)
+if(TEST schema_conformance)
+  list(APPEND dem_system_tests schema_conformance)
+endif()
+set_tests_properties(${dem_system_tests} PROPERTIES LABELS system)
+set_tests_properties(source_format PROPERTIES LABELS style)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The hard cases of tests/unit/hard_cases_test.cpp at the paper's size (N = 8192), outside CI:
+# The hard cases of tests/integration/hard_cases_test.cpp at the paper's size (N = 8192), outside CI:
 #   bench/hardcases/run-heavy.sh BUILD_DIR [WORKDIR]
 # Each scene must finish (the numerical guard stops a run that becomes non-finite or overlaps
 # past overlap-guard); the summary prints the largest overlap and kinetic energy per particle.

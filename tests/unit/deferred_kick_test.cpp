@@ -3,7 +3,7 @@
 // kicks at once) must hand out the same bits, through list rebuilds (which renumber the storage),
 // wraps across the sheared boundary, and a change the caller makes to the state between steps.
 // (The renumbering itself is guarded by the runs restored from list records, UnitPairKernel and
-// UnitFrozenSample, which start from another storage order.)
+// IntegrationFrozenSample, which start from another storage order.)
 #include "dem_test_support.hpp"
 
 #include <gtest/gtest.h>

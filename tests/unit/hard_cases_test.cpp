@@ -1,8 +1,8 @@
-// Hard corners of parameter space that must stay numerically stable (kept small for the suite;
-// bench/hardcases/run-heavy.sh runs the same scenes at N = 8192).
+// Hard corners of parameter space that must stay numerically stable, one or two disks at a
+// time, a few steps each (the scenes that run long or prepare a packing are in
+// tests/integration/hard_cases_test.cpp).
 #include "dem_test_support.hpp"
 
-#include "libdem/protocol/preparation.hpp"
 #include "libdem/engine/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -19,138 +19,6 @@ dem::Simulation makeSimulation(const std::vector<Disk>& disks, double box, doubl
                                const dem::ContactParameters& c) {
     return dem::Simulation(demtest::makeParticles(disks),
                            dem::LeesEdwardsBox(box, box, rate, 2.5e-3), c, {});
-}
-
-dem::Simulation preparedSystem(int n, double phi, double attraction, double rate,
-                               std::uint64_t seed) {
-    dem::PreparationSettings s;
-    s.n = n;
-    s.phi = phi;
-    s.seed = seed;
-    dem::ContactParameters c;
-    dem::PreparedState st = dem::prepare(s, c);
-    c.attraction = attraction;
-    dem::SimulationSettings settings;
-    settings.max_overlap_fraction = 0.0; // the tests measure overlaps themselves
-    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, rate, s.dt),
-                        c, settings);
-    sim.importHistory(st.history);
-    sim.setup(true);
-    return sim;
-}
-
-struct Extremes {
-    double max_overlap_fraction = 0.0;
-    double max_kinetic_energy = 0.0;
-    bool finite = true;
-};
-
-Extremes shear(dem::Simulation& sim, int steps, int sample_every) {
-    Extremes e;
-    for (int k = 1; k <= steps; ++k) {
-        const bool sample = k % sample_every == 0;
-        sim.step(sample);
-        if (!sample) continue;
-        const dem::Observables& o = sim.observables();
-        e.finite &= std::isfinite(o.total.xy) && std::isfinite(o.kinetic_energy) &&
-                    std::isfinite(o.total.pressure());
-        e.max_overlap_fraction = std::max(e.max_overlap_fraction, o.max_overlap_fraction);
-        e.max_kinetic_energy = std::max(
-            e.max_kinetic_energy, o.kinetic_energy / static_cast<double>(sim.particles().size()));
-    }
-    return e;
-}
-
-// Guards: the jammed, thickened corner (phi = 0.81, a = 1e-3) at the paper's highest rate and at
-// ten times it stays finite with bounded overlaps and kinetic energy.
-TEST(UnitHardCases, JammedCohesiveAtHighestRatesStaysBounded) {
-    for (double rate : {5e-3, 5e-2}) {
-        dem::Simulation sim = preparedSystem(256, 0.81, 1e-3, rate, 11);
-        const Extremes e = shear(sim, 6000, 25);
-        EXPECT_TRUE(e.finite) << "rate " << rate;
-        // Soft disks (kn = 1) overlap more the faster they are sheared; both stay well below the
-        // run guard (0.6 d_ij) and far from interpenetration.
-        EXPECT_LT(e.max_overlap_fraction, rate < 1e-2 ? 0.2 : 0.55) << "rate " << rate;
-        // Kinetic energy per particle bounded by a few times the affine value (rate L)^2.
-        const double affine = std::pow(rate * sim.box().ly(), 2);
-        EXPECT_LT(e.max_kinetic_energy, 2.0 * affine) << "rate " << rate;
-        RecordProperty("max_overlap_fraction_rate_" + std::to_string(rate),
-                       std::to_string(e.max_overlap_fraction));
-        std::printf(
-            "[ hard case ] phi 0.81, a 1e-3, rate %g: max overlap %.3f d_ij, max KE/N %.3g\n", rate,
-            e.max_overlap_fraction, e.max_kinetic_energy);
-    }
-}
-
-// Guards: near-jamming relaxation from random placement (large initial overlaps at phi = 0.81)
-// reaches KE/N < 1e-8 without stalling, at the top and the bottom of the paper's range.
-TEST(UnitHardCases, NearJammingRelaxationReachesCriterion) {
-    for (double phi : {0.81, 0.73}) {
-        dem::PreparationSettings s;
-        s.n = 256;
-        s.phi = phi;
-        s.seed = 4;
-        s.max_steps = 600000;
-        const dem::PreparedState st = dem::prepare(s, {});
-        EXPECT_LT(st.kinetic_energy_per_particle, 1e-8) << "phi " << phi;
-        std::printf("[ hard case ] relaxation at phi %.2f: %lld steps\n", phi,
-                    static_cast<long long>(st.relaxation_steps));
-    }
-}
-
-// Guards: two disks placed almost on top of each other (r = 1e-9) are pushed apart finitely.
-TEST(UnitHardCases, NearlyCoincidentDisksSeparate) {
-    dem::ContactParameters c;
-    dem::Simulation sim =
-        makeSimulation({Disk{1.0, 5.0, 5.0}, Disk{1.4, 5.0 + 1e-9, 5.0}}, 20.0, 0.0, c);
-    sim.setup(false);
-    for (int k = 0; k < 4000; ++k)
-        sim.step(false);
-    const auto& p = sim.particles();
-    EXPECT_TRUE(std::isfinite(p.x[0]) && std::isfinite(p.vx[1]));
-    EXPECT_GT(std::abs(p.x[1] - p.x[0]), 1.2); // apart: beyond d_ij = 1.2
-}
-
-// Guards: strong attraction at low phi and a low rate over many Lees-Edwards offset wraps:
-// clusters form, nothing becomes non-finite, y momentum (not driven) stays zero.
-TEST(UnitHardCases, AttractiveClustersOverManyOffsetWraps) {
-    dem::Simulation sim = preparedSystem(128, 0.73, 1e-3, 1e-2, 2);
-    int wraps = 0;
-    double previous_offset = sim.box().offset();
-    for (int k = 1; k <= 120000; ++k) { // strain 3: three wraps of the offset
-        sim.step(k % 2000 == 0);
-        if (sim.box().offset() < previous_offset) ++wraps;
-        previous_offset = sim.box().offset();
-    }
-    EXPECT_EQ(wraps, 3);
-    const auto& p = sim.particles();
-    double py = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        ASSERT_TRUE(std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i]));
-        py += p.mass[i] * p.vy[i];
-    }
-    EXPECT_LT(std::abs(py), 1e-11);
-    EXPECT_GT(sim.observables().coordination, 0.5);
-    EXPECT_NEAR(sim.box().strain(), 3.0, 1e-12);
-}
-
-// Guards: a head-on collision at the largest relative speeds of the highest rate keeps the
-// analytic restitution of the linear spring-dashpot, e = exp(-gamma_n t_c / 2).
-TEST(UnitHardCases, FastHeadOnCollisionRestitution) {
-    for (double v : {0.05, 0.5}) {
-        dem::ContactParameters c;
-        c.mu = 0.0;
-        dem::Simulation sim = makeSimulation(
-            {Disk{1.0, 5.0, 5.0, v / 2, 0.0}, Disk{1.0, 6.0 + 1e-6, 5.0, -v / 2, 0.0}}, 20.0, 0.0,
-            c);
-        sim.setup(false);
-        for (int k = 0; k < 4000; ++k)
-            sim.step(false);
-        const auto& p = sim.particles();
-        const double m_red = 0.5, omega = std::sqrt(1.0 / m_red - 0.25);
-        const double e = std::exp(-0.5 * M_PI / omega);
-        EXPECT_NEAR((p.vx[1] - p.vx[0]) / v, e, 2e-3) << "v " << v;
-    }
 }
 
 // Guards: a grazing contact (overlap 1e-12 d0) gives finite, Coulomb-bounded forces and torques.

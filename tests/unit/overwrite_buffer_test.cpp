@@ -9,7 +9,7 @@
 namespace dem {
 namespace {
 
-TEST(OverwriteBuffer, GrowsWithAnEighthOfHeadroomAndStaysPutWithinIt) {
+TEST(UnitOverwriteBuffer, GrowsWithAnEighthOfHeadroomAndStaysPutWithinIt) {
     std::vector<double> table;
     resizeForOverwrite(table, 800);
     EXPECT_EQ(table.size(), 800u);
@@ -24,7 +24,7 @@ TEST(OverwriteBuffer, GrowsWithAnEighthOfHeadroomAndStaysPutWithinIt) {
     EXPECT_EQ(table.size(), 100u);
 }
 
-TEST(OverwriteBuffer, ReserveTouchedKeepsSizeAndContents) {
+TEST(UnitOverwriteBuffer, ReserveTouchedKeepsSizeAndContents) {
     std::vector<int> carried{4, 5, 6};
     reserveTouched(carried, 1000);
     EXPECT_EQ(carried, (std::vector<int>{4, 5, 6}));

@@ -2,7 +2,8 @@
 // at the build to have closed in since (not read at all). Neither may change a bit: a run that
 // visits every slot (SimulationSettings::skip_unreachable_slots = false) must follow the plain run
 // exactly, springs included; so must a run whose list is restored from its record every step.
-#include "dem_test_support.hpp"
+// (The long runs, through many rebuilds: tests/integration/pair_kernel_test.cpp.)
+#include "pair_kernel_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,70 +13,8 @@
 
 namespace {
 
-void expectSameState(const dem::Simulation& a, const dem::Simulation& b, int step) {
-    ASSERT_EQ(demtest::firstDifference(a.particles(), b.particles()), "") << "step " << step;
-    ASSERT_EQ(demtest::firstSpringDifference(a.exportHistory(), b.exportHistory()), "")
-        << "step " << step;
-}
-
-/// The run under test and its two references: one that visits every slot, and one restored from
-/// the run's list record before each step.
-struct ThreeRuns {
-    dem::ContactParameters law;
-    dem::Simulation plain, reference;
-
-    ThreeRuns(const dem::Particles& start, const dem::LeesEdwardsBox& box,
-              const dem::ContactParameters& contact)
-        : law(contact), plain(start, box, contact, demtest::settingsWithSkin(0.2)),
-          reference(start, box, contact, allSlots()) {
-        plain.setup(false);
-        reference.setup(false);
-    }
-    static dem::SimulationSettings allSlots() {
-        dem::SimulationSettings s = demtest::settingsWithSkin(0.2);
-        s.skip_unreachable_slots = false;
-        return s;
-    }
-    /// One step of all three, compared bit for bit (a fatal failure stops the caller's test).
-    void step(int k) {
-        dem::Simulation restored(plain.particles(), plain.box(), law,
-                                 demtest::settingsWithSkin(0.2));
-        restored.restoreNeighborList(plain.neighborListRecord());
-        restored.importHistory(plain.exportHistory());
-        plain.step(false);
-        restored.step(false);
-        reference.step(false);
-        expectSameState(plain, restored, k);
-        expectSameState(plain, reference, k);
-    }
-};
-
-// Guards: slot skipping (by interaction and by the approach bound) changes no bit, through list
-// rebuilds and contacts that form and break.
-TEST(UnitPairKernel, SkippedSlotsChangeNoBit) {
-    for (const double attraction : {0.0, 0.02}) {
-        SCOPED_TRACE(testing::Message() << "attraction " << attraction);
-        double L = 0.0;
-        const dem::Particles start = demtest::denseLattice(14, L);
-        const dem::ContactParameters law =
-            demtest::contactParameters(1.0, 0.5, 0.5, 0.5, attraction);
-        const dem::LeesEdwardsBox box(L, L, 0.05, 2.5e-2);
-        ThreeRuns runs(start, box, law);
-        const dem::Simulation& plain = runs.plain;
-        const std::int64_t builds_before = plain.neighborList().buildCount();
-        int contacts_broken = 0;
-        std::size_t previous_contacts = plain.exportHistory().size();
-        for (int step = 1; step <= 400; ++step) {
-            runs.step(step);
-            if (HasFatalFailure()) return;
-            const std::size_t contacts = plain.exportHistory().size();
-            contacts_broken += contacts < previous_contacts;
-            previous_contacts = contacts;
-        }
-        EXPECT_GT(plain.neighborList().buildCount() - builds_before, 3) << "too few rebuilds";
-        EXPECT_GT(contacts_broken, 10) << "too few contacts broke to exercise the spring reset";
-    }
-}
+using demtest::expectSameState;
+using demtest::ThreeRuns;
 
 // Guards the spring reset of a pair that parts just as the list is rebuilt: a fast third disk
 // forces a rebuild every step, so the collision of two disks ends on a build step, where the
@@ -132,45 +71,6 @@ TEST(UnitPairKernel, LargeSystemVariantChangesNoBit) {
             if (HasFatalFailure()) return;
         }
         EXPECT_GT(in_cache.exportHistory().size(), 50u) << "too few contacts to damp";
-    }
-}
-
-// Guards the reach refresh inside team runs (Simulation::advance re-measures the slot gaps once
-// the reach bound has grown, NeighborList::refreshReach): runs of steps that refresh change no bit
-// against a run that visits every slot, through list builds and contacts that form and break,
-// with and without attraction, on one thread and two.
-TEST(UnitPairKernel, ReachRefreshesInTeamRunsChangeNoBit) {
-    for (const int threads : {1, 2}) {
-        for (const double attraction : {0.0, 0.02}) {
-            SCOPED_TRACE(testing::Message() << threads << " threads, attraction " << attraction);
-            demtest::ThreadCount team(threads);
-            double L = 0.0;
-            const dem::Particles start = demtest::denseLattice(14, L);
-            const dem::ContactParameters law =
-                demtest::contactParameters(1.0, 0.5, 0.5, 0.5, attraction);
-            const dem::LeesEdwardsBox box(L, L, 0.05, 2.5e-2);
-            dem::Simulation plain(start, box, law, demtest::settingsWithSkin(0.2));
-            dem::Simulation reference(start, box, law, ThreeRuns::allSlots());
-            plain.setup(false);
-            reference.setup(false);
-            int refreshed = 0, contacts_broken = 0;
-            std::size_t previous_contacts = plain.exportHistory().size();
-            for (int run = 1; run <= 40; ++run) {
-                plain.advance(10);
-                reference.advance(10);
-                expectSameState(plain, reference, run * 10);
-                if (HasFatalFailure()) return;
-                // A refresh since the last build moved the reach's reference strain.
-                refreshed +=
-                    plain.neighborList().reachStrain() != plain.neighborListRecord().strain;
-                const std::size_t contacts = plain.exportHistory().size();
-                contacts_broken += contacts < previous_contacts;
-                previous_contacts = contacts;
-            }
-            EXPECT_GT(refreshed, 10) << "too few runs refreshed the reach";
-            EXPECT_GT(plain.neighborList().buildCount(), 4) << "too few rebuilds";
-            EXPECT_GT(contacts_broken, 5) << "too few contacts broke";
-        }
     }
 }
 

@@ -1,7 +1,8 @@
-// The preparation protocol: random placement, damped relaxation of the purely repulsive system
-// to KE/N < threshold, from rest, in mechanical equilibrium.
-#include "libdem/protocol/preparation.hpp"
+// The preparation protocol's parts that need no relaxation: the box for a packing fraction, a
+// placement without forces, impossible parameters (the relaxation itself is guarded in
+// tests/integration/preparation_test.cpp).
 #include "libdem/engine/sim/simulation.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,36 +24,6 @@ TEST(UnitPreparation, BoxLengthGivesPackingFraction) {
     EXPECT_EQ(p.type.front(), 1);
     EXPECT_EQ(p.type.back(), 2);
     EXPECT_DOUBLE_EQ(p.mass.back(), 1.96); // m_L = 1.96 m0
-}
-
-// Guards: relaxation reaches the criterion while the kinetic energy falls, ends at rest, keeps
-// the springs of the relaxed contacts, and leaves the packing force-balanced.
-TEST(UnitPreparation, RelaxesToMechanicalEquilibrium) {
-    dem::PreparationSettings s;
-    s.n = 256;
-    s.phi = 0.78;
-    s.seed = 5;
-    dem::ContactParameters c;
-    c.attraction = 1e-3; // must be ignored: the prepared system is purely repulsive
-    const dem::PreparedState st = dem::prepare(s, c);
-    EXPECT_LT(st.kinetic_energy_per_particle, 1e-8);
-    EXPECT_GT(st.relaxation_steps, 100);
-    for (std::size_t i = 0; i < st.particles.size(); ++i) {
-        ASSERT_EQ(st.particles.vx[i], 0.0);
-        ASSERT_EQ(st.particles.omega[i], 0.0);
-    }
-    // Forces of the relaxed state (without drag, without attraction) nearly balance.
-    dem::ContactParameters repulsive = c;
-    repulsive.attraction = 0.0;
-    dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, 0.0, s.dt),
-                        repulsive, {});
-    sim.importHistory(st.history);
-    sim.setup(true);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < sim.particles().size(); ++i)
-        worst = std::max(worst, std::hypot(sim.particles().fx[i], sim.particles().fy[i]));
-    EXPECT_LT(worst, 1e-3);
-    EXPECT_LT(sim.observables().max_overlap, 0.05);
 }
 
 // Guards: a placement with no overlap at all is relaxed at once (zero kinetic energy).

@@ -3,90 +3,22 @@
 // step, for any number of threads, through list builds (the team leaves the region for them),
 // wraps across the sheared boundary, drag, and a caller's change between runs; and a non-finite
 // state stops it with step()'s diagnosis.
-#include "dem_test_support.hpp"
+#include "team_steps_support.hpp"
 
 #include "libdem/engine/parallel/team.hpp"
-#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <limits>
-#include <random>
 #include <string>
 
 namespace {
 
-dem::Particles movingRandomState(int n, double phi, std::uint64_t seed, double& box_length) {
-    constexpr double kRatio = 1.4;
-    box_length = dem::boxLengthFor(n, phi, kRatio);
-    dem::Particles p = dem::placeRandomly(n, box_length, kRatio, seed);
-    std::mt19937_64 rng(seed + 1);
-    std::uniform_real_distribution<double> u(-0.2, 0.2);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        p.vx[i] = u(rng);
-        p.vy[i] = u(rng);
-        p.omega[i] = u(rng);
-    }
-    return p;
-}
-
-struct Scene {
-    dem::Particles start;
-    dem::LeesEdwardsBox box{1.0, 1.0, 0.0, 1.0};
-    dem::ContactParameters law;
-    dem::SimulationSettings settings;
-};
-
-Scene shearedScene(double drag) {
-    Scene s;
-    double length = 0.0;
-    s.start = movingRandomState(300, 0.82, 7, length); // N not a multiple of 16: a partial block
-    s.box = dem::LeesEdwardsBox(length, length, 0.05, 2.5e-3); // fast: builds and wraps
-    s.law = demtest::contactParameters(1.0, 0.5, 0.5, 0.5, 0.02);
-    s.settings = demtest::settingsWithSkin(0.2);
-    s.settings.drag = drag;
-    return s;
-}
-
-// Guards Simulation::advance against one step() per step, bit for bit, on 1 and 2 threads.
-void expectAdvanceMatchesSteps(const Scene& scene, int threads) {
-    const int saved = omp_get_max_threads();
-    omp_set_num_threads(threads);
-    dem::Simulation stepped(scene.start, scene.box, scene.law, scene.settings);
-    dem::Simulation advanced(scene.start, scene.box, scene.law, scene.settings);
-    stepped.setup(false);
-    advanced.setup(false);
-    // Runs of several lengths, with a sampled step and a caller's change between some of them.
-    const int runs[] = {1, 37, 120, 5, 200};
-    for (int k = 0; k < 5; ++k) {
-        for (int s = 0; s < runs[k]; ++s)
-            stepped.step(false);
-        advanced.advance(runs[k]);
-        ASSERT_EQ(stepped.stepCount(), advanced.stepCount());
-        if (k == 2) {
-            stepped.particles().vy[7] += 0.01;
-            advanced.particles().vy[7] += 0.01;
-        }
-        if (k == 3) {
-            stepped.step(true);
-            advanced.step(true);
-            EXPECT_EQ(stepped.observables().total.xy, advanced.observables().total.xy);
-        }
-        ASSERT_EQ(demtest::firstDifference(stepped.particles(), advanced.particles()), "")
-            << "after run " << k << " on " << threads << " thread(s)";
-        ASSERT_EQ(demtest::firstSpringDifference(stepped.exportHistory(), advanced.exportHistory()),
-                  "")
-            << "after run " << k << " on " << threads << " thread(s)";
-    }
-    EXPECT_EQ(stepped.box().offset(), advanced.box().offset());
-    EXPECT_EQ(stepped.neighborList().buildCount(), advanced.neighborList().buildCount());
-    EXPECT_GT(advanced.neighborList().buildCount(), 4) << "the runs should rebuild the list";
-    EXPECT_FALSE(advanced.exportHistory().empty()) << "the scene should have springs";
-    omp_set_num_threads(saved);
-}
+using demtest::expectAdvanceMatchesSteps;
+using demtest::Scene;
+using demtest::shearedScene;
 
 TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnOneThread) {
     expectAdvanceMatchesSteps(shearedScene(0.0), 1);
@@ -94,26 +26,6 @@ TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnOneThread) {
 
 TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnTwoThreads) {
     expectAdvanceMatchesSteps(shearedScene(0.0), 2);
-}
-
-// Three threads on two cores: a thread imports from two owners and exports to two readers, and
-// the middle thread has a seam on each side (RecordHalo's multi-owner bookkeeping).
-TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnThreeThreads) {
-    expectAdvanceMatchesSteps(shearedScene(0.0), 3);
-}
-
-// A system large enough for the kernel's large-system variant (ForceField::kLargeSystemPositions:
-// it prefetches the blocks ahead, and computes eta_n from the masses), with the team's halo
-// redirecting the entries the prefetch reads.
-TEST(UnitTeamSteps, AdvanceGivesTheBitsOfOneStepPerCallOnALargeSystem) {
-    Scene large;
-    double length = 0.0;
-    large.start = demtest::denseLattice(314, length);
-    ASSERT_GE(large.start.size(), dem::ForceField::kLargeSystemPositions);
-    large.box = dem::LeesEdwardsBox(length, length, 0.05, 2.5e-3);
-    large.law = demtest::contactParameters(1.0, 0.5, 0.5, 0.5, 0.02);
-    large.settings = demtest::settingsWithSkin(0.2);
-    expectAdvanceMatchesSteps(large, 2);
 }
 
 TEST(UnitTeamSteps, AdvanceAppliesDragAsStepDoes) {
@@ -234,30 +146,6 @@ TEST(UnitTeamSteps, StaticRangesCoverTheItemsOnce) {
     EXPECT_EQ(a.end, 160u);
     EXPECT_EQ(b.begin, 160u);
     EXPECT_EQ(b.end, 300u);
-}
-
-// Guards the barrier: what each thread wrote before arriving is what all read after it, round
-// after round (more threads than cores, so that waiters also go to sleep).
-TEST(UnitTeamSteps, BarrierPublishesEveryThreadsWrites) {
-    constexpr int kThreads = 4, kRounds = 2000;
-    dem::parallel::TeamBarrier barrier(kThreads);
-    std::atomic<int> wrong{0};
-    int written[kThreads] = {};
-#pragma omp parallel num_threads(kThreads)
-    {
-        const int t = omp_get_thread_num();
-#pragma omp single
-        barrier.setSize(omp_get_num_threads());
-        for (int round = 1; round <= kRounds; ++round) {
-            written[t] = round; // a plain write: the barrier must order it
-            barrier.arriveAndWait(t);
-            for (int u = 0; u < barrier.size(); ++u)
-                if (written[u] != round) wrong.fetch_add(1, std::memory_order_relaxed);
-            barrier.arriveAndWait(t); // nobody writes the next round before all have read
-        }
-    }
-    EXPECT_EQ(wrong.load(), 0);
-    EXPECT_EQ(barrier.size(), kThreads);
 }
 
 } // namespace

@@ -109,7 +109,7 @@ TEST(UnitSkinPolicy, AnAdaptedSkinGivesTheSameBitsOnOneAndTwoThreads) {
 // steps where its list has an adapted skin, read back and restored, continues with the bits of
 // the uninterrupted run, rebuilding at the same steps with the same skins. Without the recorded
 // skin the restored list would take the scene's 0.3 and sum in another order.
-TEST(UnitSkinPolicy, ARestartContinuesWithTheRecordedSkinBitForBit) {
+TEST(IntegrationSkinPolicy, ARestartContinuesWithTheRecordedSkinBitForBit) {
     const AdaptiveScene scene;
     const std::string path = testing::TempDir() + "skin_policy_restart.h5";
     std::remove(path.c_str());

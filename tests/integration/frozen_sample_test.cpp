@@ -37,7 +37,7 @@ double continuationError(const dem::RunFileReader& file, std::size_t from_index,
 }
 
 // Guards: the header of a 1.0 file is accepted and reports its version.
-TEST(UnitFrozenSample, ReadsSchemaVersionAndLayout) {
+TEST(IntegrationFrozenSample, ReadsSchemaVersionAndLayout) {
     dem::RunFileReader file(kSample);
     EXPECT_EQ(file.version().major, 1);
     EXPECT_EQ(file.version().minor, 0);
@@ -51,7 +51,7 @@ TEST(UnitFrozenSample, ReadsSchemaVersionAndLayout) {
 }
 
 // Guards: stored numbers read back exactly (values recorded when the sample was made).
-TEST(UnitFrozenSample, ReadsStoredValuesExactly) {
+TEST(IntegrationFrozenSample, ReadsStoredValuesExactly) {
     dem::RunFileReader file(kSample);
     const dem::Frame last = file.frame(3);
     ASSERT_EQ(last.particles.size(), 32u);
@@ -63,7 +63,7 @@ TEST(UnitFrozenSample, ReadsStoredValuesExactly) {
 }
 
 // Guards: the event log of a run with one restart reads in order.
-TEST(UnitFrozenSample, ReadsEventLog) {
+TEST(IntegrationFrozenSample, ReadsEventLog) {
     dem::RunFileReader file(kSample);
     std::vector<std::string> kinds;
     for (const dem::Event& e : file.events())
@@ -77,7 +77,7 @@ TEST(UnitFrozenSample, ReadsEventLog) {
 
 // Guards: a checkpoint of the sample restores and continues to the next one (to round-off, so
 // that later, differently ordered arithmetic still passes; bitwise replay is --verify's job).
-TEST(UnitFrozenSample, CheckpointRestoresAndContinues) {
+TEST(IntegrationFrozenSample, CheckpointRestoresAndContinues) {
     dem::RunFileReader file(kSample);
     EXPECT_EQ(file.checkpoint(2).contacts.size(), 47u);
     EXPECT_LT(continuationError(file, 2, 3, false), 1e-12);
@@ -91,7 +91,7 @@ const std::string kSample11 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.1.
 
 // Guards: the 1.1 sample reads, with the neighbour-list record of every checkpoint; a 1.0
 // checkpoint has none (the documented default).
-TEST(UnitFrozenSample, ReadsSchema11NeighborListRecords) {
+TEST(IntegrationFrozenSample, ReadsSchema11NeighborListRecords) {
     dem::RunFileReader v10(kSample);
     EXPECT_FALSE(v10.checkpoint(2).neighbor_list.has_value());
     dem::RunFileReader file(kSample11);
@@ -116,7 +116,7 @@ TEST(UnitFrozenSample, ReadsSchema11NeighborListRecords) {
 
 // Guards: a 1.1 checkpoint continues to the next checkpoint (to round-off) on the list that its
 // record's want of sheared-frame references makes restore() build afresh.
-TEST(UnitFrozenSample, Schema11CheckpointContinuesOnAFreshList) {
+TEST(IntegrationFrozenSample, Schema11CheckpointContinuesOnAFreshList) {
     dem::RunFileReader file(kSample11);
     EXPECT_LT(continuationError(file, 2, 3, true), 1e-12);
 }
@@ -127,7 +127,7 @@ const std::string kSample12 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.2.
 // the checkpoint within the skin criterion of sheared_displacement.hpp; its checkpoints restore
 // their lists and continue (to round-off for later versions' arithmetic; this version's replay
 // is bitwise, see --verify).
-TEST(UnitFrozenSample, ReadsSchema12ShearedFrameReferencesAndContinues) {
+TEST(IntegrationFrozenSample, ReadsSchema12ShearedFrameReferencesAndContinues) {
     dem::RunFileReader file(kSample12);
     EXPECT_EQ(file.version().major, 1);
     EXPECT_EQ(file.version().minor, 2);
@@ -156,7 +156,7 @@ const std::string kSample13 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.3.
 
 // Guards: the 1.3 sample reads, with the skin of every checkpoint's list (a system of 32 disks:
 // the scene's skin, 0.3); its checkpoints restore their lists and continue.
-TEST(UnitFrozenSample, ReadsSchema13ListSkinsAndContinues) {
+TEST(IntegrationFrozenSample, ReadsSchema13ListSkinsAndContinues) {
     dem::RunFileReader file(kSample13);
     EXPECT_EQ(file.version().major, 1);
     EXPECT_EQ(file.version().minor, 3);
