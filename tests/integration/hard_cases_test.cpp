@@ -83,18 +83,46 @@ TEST(IntegrationHardCases, JammedCohesiveAtHighestRatesStaysBounded) {
 }
 
 // Guards: near-jamming relaxation from random placement (large initial overlaps at phi = 0.81)
-// reaches KE/N < 1e-8 without stalling, at the top and the bottom of the paper's range.
+// reaches KE/N < 1e-8 without stalling, at the top and the bottom of the paper's range. prepare()
+// throws when the criterion is not met within max_steps; here the packing it hands back must be
+// relaxed as well: the placement's overlaps of almost a diameter resolved and the forces on every
+// disk nearly balanced (a kinetic energy that merely dipped below the threshold leaves them
+// unbalanced), within far fewer steps than the cap (about 140000 and 55000 now).
 TEST(IntegrationHardCases, NearJammingRelaxationReachesCriterion) {
     for (double phi : {0.81, 0.73}) {
+        SCOPED_TRACE(testing::Message() << "phi " << phi);
         dem::PreparationSettings s;
         s.n = 256;
         s.phi = phi;
         s.seed = 4;
         s.max_steps = 600000;
+        // The placement prepare() starts from.
+        const double l = dem::boxLengthFor(s.n, s.phi, s.diameter_ratio);
+        dem::Simulation placed(dem::placeRandomly(s.n, l, s.diameter_ratio, s.seed),
+                               dem::LeesEdwardsBox(l, l, 0.0, s.dt), {}, {});
+        placed.setup(true);
+        const double placed_overlap = placed.observables().max_overlap_fraction;
+        ASSERT_GT(placed_overlap, 0.5) << "the placement should overlap deeply";
+
         const dem::PreparedState st = dem::prepare(s, {});
-        EXPECT_LT(st.kinetic_energy_per_particle, 1e-8) << "phi " << phi;
-        std::printf("[ hard case ] relaxation at phi %.2f: %lld steps\n", phi,
-                    static_cast<long long>(st.relaxation_steps));
+        EXPECT_LT(st.kinetic_energy_per_particle, 1e-8);
+        EXPECT_LT(st.relaxation_steps, 250000) << "the relaxation should not crawl to the cap";
+        // The relaxed disks evaluated afresh, without drag.
+        dem::Simulation relaxed(
+            st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, 0.0, s.dt), {}, {});
+        relaxed.importHistory(st.history);
+        relaxed.setup(true);
+        double worst_force = 0.0;
+        for (std::size_t i = 0; i < relaxed.particles().size(); ++i)
+            worst_force = std::max(
+                worst_force, std::hypot(relaxed.particles().fx[i], relaxed.particles().fy[i]));
+        const double relaxed_overlap = relaxed.observables().max_overlap_fraction;
+        EXPECT_LT(relaxed_overlap, 0.1) << "overlaps of " << placed_overlap << " d_ij at placement";
+        EXPECT_LT(worst_force, 1e-3) << "the largest force on a relaxed disk";
+        std::printf("[ hard case ] relaxation at phi %.2f: %lld steps, largest overlap %.3f -> "
+                    "%.3g d_ij, largest force %.2g\n",
+                    phi, static_cast<long long>(st.relaxation_steps), placed_overlap,
+                    relaxed_overlap, worst_force);
     }
 }
 
