@@ -22,17 +22,27 @@ dem::Simulation makeSimulation(const std::vector<Disk>& disks, double box, doubl
 }
 
 // Guards: a grazing contact (overlap 1e-12 d0) gives finite, Coulomb-bounded forces and torques.
+// The disks spin in the same sense and do not translate, so the contact lasts and slides (v_t =
+// -(r_i w_i + r_j w_j) = -3) at every step: the spring is truncated to mu |F_n| of a normal force
+// of about 1e-12 and the torque is the radius times it.
 TEST(UnitHardCases, GrazingContactIsFiniteAndBounded) {
     dem::ContactParameters c;
     dem::Simulation sim = makeSimulation(
-        {Disk{1.0, 5.0, 5.0, 0.0, 0.1, 3.0}, Disk{1.0, 6.0 - 1e-12, 5.0, 0.0, -0.1, -3.0}}, 20.0,
-        0.0, c);
+        {Disk{1.0, 5.0, 5.0, 0.0, 0.0, 3.0}, Disk{1.0, 6.0 - 1e-12, 5.0, 0.0, 0.0, 3.0}}, 20.0, 0.0,
+        c);
     sim.setup(false);
-    for (int k = 0; k < 50; ++k) {
+    for (int k = 1; k <= 50; ++k) {
         sim.step(false);
         const auto& p = sim.particles();
-        ASSERT_TRUE(std::isfinite(p.fx[0] + p.fy[0] + p.torque[0]));
-        ASSERT_LT(std::abs(p.torque[0]), 1e-9);
+        ASSERT_TRUE(std::isfinite(p.fx[0] + p.fy[0] + p.torque[0])) << "step " << k;
+        // The pair lies along x: fx is the normal force (elastic and damping), fy the tangential.
+        const double normal = -p.fx[0], tangential = std::abs(p.fy[0]);
+        ASSERT_GT(normal, 0.5e-12) << "step " << k << ": the grazing contact is not felt";
+        ASSERT_LT(normal, 2e-12) << "step " << k;
+        ASSERT_LE(tangential, c.mu * normal * (1.0 + 1e-12)) << "step " << k << ": above the cap";
+        ASSERT_GE(tangential, c.mu * normal * (1.0 - 1e-9)) << "step " << k << ": not sliding";
+        ASSERT_LE(std::abs(p.torque[0]), p.radius[0] * c.mu * normal * (1.0 + 1e-12))
+            << "step " << k;
     }
 }
 
