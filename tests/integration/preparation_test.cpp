@@ -26,7 +26,9 @@ TEST(IntegrationPreparation, RelaxesToMechanicalEquilibrium) {
         ASSERT_EQ(st.particles.vx[i], 0.0);
         ASSERT_EQ(st.particles.omega[i], 0.0);
     }
-    // Forces of the relaxed state (without drag, without attraction) nearly balance.
+    // Forces of the relaxed state (without drag, without attraction) nearly balance: with the
+    // springs handed over (without them the largest force is about 100 times larger here).
+    ASSERT_FALSE(st.history.empty()) << "the relaxed contacts' springs";
     dem::ContactParameters repulsive = c;
     repulsive.attraction = 0.0;
     dem::Simulation sim(st.particles, dem::LeesEdwardsBox(st.box_length, st.box_length, 0.0, s.dt),

@@ -46,6 +46,14 @@ TEST(UnitPreparation, RejectsImpossibleParameters) {
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("phi"), std::string::npos);
     }
+    s.phi = 0.8;
+    s.n = 1;
+    try {
+        dem::prepare(s, {});
+        FAIL() << "N = 1 accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("N = 1"), std::string::npos) << e.what();
+    }
 }
 
 } // namespace
