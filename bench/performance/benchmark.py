@@ -2,7 +2,7 @@
 """dem-sim against stock LAMMPS on the paper's system, side by side in one invocation.
 
 One relaxed configuration per packing fraction is prepared by dem-sim and exported as a LAMMPS
-data file; LAMMPS (../shared/peers/lammps-fromdata.in: pair gran/hooke/history, fix nve/sphere
+data file; LAMMPS (bench/performance/lammps-fromdata.in: pair gran/hooke/history, fix nve/sphere
 disc, fix deform remap v) and dem-sim --from-lammps then run the same file for the same steps,
 in interleaved repetitions. Reported: particle-steps per second from the loop time (LAMMPS "Loop
 time"; dem-sim's shear-loop time, both without start-up) and from the whole process, and their
@@ -26,7 +26,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
-PEER = os.path.normpath(os.path.join(ROOT, "..", "shared", "peers", "lammps-fromdata.in"))
+PEER = os.path.join(HERE, "lammps-fromdata.in")
 # One-thread runs are pinned, both codes' runs of a repetition to the same CPU, the CPUs in turn
 # from one repetition to the next. On this VM one vCPU ran up to 27 % slower than the other for
 # minutes at a time (the same dem-sim run, 0.49 s against 0.63 s), and an unpinned process lands
@@ -451,7 +451,7 @@ def main():
         rows += case_rows
         probes.append(machine)
 
-    # A configuration LAMMPS prepared itself (../shared/peers/lammps-shear2d.in, 20000 relaxation
+    # A configuration LAMMPS prepared itself (bench/performance/lammps-shear2d.in, 20000 relaxation
     # steps): particles in LAMMPS's random creation order, as a user's data file may be.
     peer_prep = os.path.join(os.path.dirname(PEER), "lammps-shear2d.in")
     lammps_data = os.path.join(work, f"lammps-prepared-{n}.data")
@@ -645,7 +645,7 @@ is the whole command. These machines are noisy: compare within a row.
                 "thread and back. On this shared VM the state changes within seconds; both thread counts are\n"
                 "interleaved in every repetition, so the two rows of a case saw the same machine.\n\n")
         f.write("## From a configuration LAMMPS prepared (dry, phi = 0.80, rate 1e-4)\n\n"
-                "`../shared/peers/lammps-shear2d.in` with 20000 relaxation steps, then `write_data`: the particles are\n"
+                "`bench/performance/lammps-shear2d.in` with 20000 relaxation steps, then `write_data`: the particles are\n"
                 "in LAMMPS's random creation order (the configurations above are numbered in spatial order by\n"
                 "dem-sim's preparation).\n\n"
                 "| threads | LAMMPS loop ps/s | dem-sim loop ps/s | ratio |\n|---|---|---|---|\n")
