@@ -8,33 +8,20 @@ LAMMPS data files that dem-sim reads back to the same state.
 
 Usage: check_cli.py BUILD_DIR [--workdir DIR]
 """
-import argparse
 import os
 import shutil
 import sys
-import tempfile
 
 import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checklist import Checklist, digest, run  # noqa: E402
-
-check = Checklist()
+from checklist import digest, run, setup  # noqa: E402
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("build")
-    ap.add_argument("--workdir")
-    args = ap.parse_args()
-    build = os.path.abspath(args.build)
-    sim = os.path.join(build, "tools", "dem-sim")
-    export = os.path.join(build, "tools", "dem-export")
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-cli-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    os.chdir(work)
+    t = setup(__doc__, "CLI checks")
+    build, sim, export, check = t.build, t.sim, t.export, t.check
 
     small = ["--N", "64", "--phi", "0.8", "--relax-ke", "1e-5", "-q"]
 
@@ -239,7 +226,7 @@ def main():
     check(v.returncode == 4 and differing and all("no complete neighbour-list record" in l for l in differing),
           "--verify of a schema-1.1 file names the missing list record where a segment differs")
 
-    return check.finish("CLI checks: all passed")
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -4,11 +4,13 @@
 Usage: check_format.py SOURCE_DIR [--clang-format PATH]
 Prints one line per file that clang-format would change and exits 1; 0 when all are formatted.
 """
-import argparse
 import os
 import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checklist import setup  # noqa: E402
 
 FOLDERS = ["libdem", "libanalysis", "tools", "tests", "bench"]
 SUFFIXES = (".cpp", ".hpp")
@@ -23,34 +25,31 @@ def sources(root):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("source_dir")
-    ap.add_argument("--clang-format", default="clang-format")
-    args = ap.parse_args()
+    t = setup(__doc__, "source format",
+              lambda ap: ap.add_argument("--clang-format", default="clang-format", help="the formatter to run"),
+              build=False, source=True, workdir=False)
+    args, source, check = t.args, t.source, t.check
     tool = shutil.which(args.clang_format)
-    if tool is None:
-        print(f"{args.clang_format}: not found (scripts/install-deps.sh installs it)")
-        return 1
-    if not os.path.isfile(os.path.join(args.source_dir, ".clang-format")):
-        print(f"{args.source_dir}: no .clang-format")
-        return 1
-    files = sorted(sources(args.source_dir))
+    check.require(tool is not None, f"{args.clang_format} is installed (scripts/install-deps.sh installs it)")
+    check.require(os.path.isfile(os.path.join(source, ".clang-format")), f"{source} has a .clang-format")
+    files = sorted(sources(source))
     unformatted = []
     for path in files:
         # --dry-run -Werror: a non-zero exit and a diagnostic when the file would change.
         r = subprocess.run([tool, "--dry-run", "-Werror", "--style=file", path],
-                           capture_output=True, text=True, cwd=args.source_dir)
+                           capture_output=True, text=True, cwd=source)
         if r.returncode != 0:
             # The first diagnostic says where: "PATH:LINE:COLUMN: error: ...".
             first = next((line for line in r.stderr.splitlines() if ": error:" in line), "")
             where = first.split(": error:")[0].rsplit(":", 2)
             at = f":{where[1]}:{where[2]}" if len(where) == 3 else ""
             unformatted.append(path)
-            print(f"{os.path.relpath(path, args.source_dir)}{at}: not formatted by .clang-format; "
-                  f"run clang-format -i on it")
+            check.fail(f"{os.path.relpath(path, source)}{at}: not formatted by .clang-format; "
+                       f"run clang-format -i on it")
     version = subprocess.run([tool, "--version"], capture_output=True, text=True).stdout.strip()
-    print(f"{len(files) - len(unformatted)} of {len(files)} C++ files formatted ({version})")
-    return 1 if unformatted or not files else 0
+    check(files and not unformatted,
+          f"{len(files) - len(unformatted)} of {len(files)} C++ files formatted ({version})")
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -9,35 +9,31 @@ on it; the check fails on any signal (segfault, abort), time-out, or multi-line/
 
 Usage: mutate_reader.py BUILD_DIR [--workdir DIR] [--mutants N] [--seed S]
 """
-import argparse
 import os
 import random
 import shutil
 import subprocess
 import sys
-import tempfile
 
 import h5py
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checklist import setup  # noqa: E402
+
+
+def options(ap):
+    ap.add_argument("--mutants", type=int, default=150, help="damaged copies of the valid file")
+    ap.add_argument("--seed", type=int, default=2026)
+
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("build")
-    ap.add_argument("--workdir")
-    ap.add_argument("--mutants", type=int, default=150)
-    ap.add_argument("--seed", type=int, default=2026)
-    args = ap.parse_args()
-    tools = os.path.join(os.path.abspath(args.build), "tools")
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-fuzz-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    os.chdir(work)
-    sim = os.path.join(tools, "dem-sim")
+    t = setup(__doc__, "reader mutation fuzz", options)
+    args, sim, check = t.args, t.sim, t.check
+    tools = os.path.dirname(sim)
     r = subprocess.run([sim, "--N", "24", "--phi", "0.8", "--relax-ke", "1e-4", "--attraction", "1e-3",
                         "--shear-rate", "1e-2", "--steps", "60", "--sample-interval", "20", "--frame-interval", "30",
                         "--checkpoint-interval", "30", "--out", "valid.h5", "-q"], capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit("could not write the valid file: " + r.stderr)
+    check.require(r.returncode == 0, "dem-sim writes the valid file", r.stderr)
     valid = open("valid.h5", "rb").read()
 
     # Foreign and structurally wrong files first.
@@ -122,15 +118,15 @@ def main():
                 elif r.stdout != reference[label] and label != "dem-log":
                     silent.append(f"{label} {name}: printed something other than the valid file's output")
     for line in crashes + bad_errors + silent:
-        print("FAIL", line)
+        check.fail(line)
     for name in ("foreign.h5", "no-state.h5", "major2.h5", "text.h5", "empty.h5"):
         r = subprocess.run(commands["dem-export"](name), capture_output=True, text=True)
-        if r.returncode == 0:
-            print("FAIL", f"{name} was accepted by dem-export")
+        if not check(r.returncode != 0, f"{name} is rejected by dem-export"):
             crashes.append(name)
-    print(f"{len(mutants)} files x {len(commands)} readers: {rejected} clean rejections, {accepted} reads of "
+    check(not (crashes or bad_errors or silent),
+          f"{len(mutants)} files x {len(commands)} readers: {rejected} clean rejections, {accepted} reads of "
           f"undamaged parts, {len(crashes)} crashes, {len(bad_errors)} unclear errors, {len(silent)} silent corruptions")
-    return 1 if crashes or bad_errors or silent else 0
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -5,38 +5,24 @@ have no SI equivalent, so the file carries no `unit` attributes.
 
 Usage: check_mdanalysis.py BUILD_DIR [--workdir DIR]
 """
-import argparse
 import math
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
 import warnings
 
 import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checklist import Checklist  # noqa: E402
+from checklist import run, setup  # noqa: E402
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("build")
-    ap.add_argument("--workdir")
-    args = ap.parse_args()
-    sim = os.path.join(os.path.abspath(args.build), "tools", "dem-sim")
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-mda-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    os.chdir(work)
-    r = subprocess.run([sim, "--N", "64", "--phi", "0.8", "--relax-ke", "1e-4", "--shear-rate", "5e-2",
-                        "--steps", "400", "--frame-interval", "100", "--out", "run.h5", "-q"],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit("dem-sim failed: " + r.stderr)
-    check = Checklist()
+    t = setup(__doc__, "interoperability (h5py, MDAnalysis)")
+    sim, check = t.sim, t.check
+    r = run([sim, "--N", "64", "--phi", "0.8", "--relax-ke", "1e-4", "--shear-rate", "5e-2",
+             "--steps", "400", "--frame-interval", "100", "--out", "run.h5", "-q"])
+    check.require(r.returncode == 0, "dem-sim writes the run file", r.stderr)
 
     with h5py.File("run.h5", "r") as f:
         pos = f["particles/all/position/value"][:]
@@ -62,7 +48,7 @@ def main():
             gamma = math.degrees(math.atan2(ly, offset))
             check(abs(ts.dimensions[0] - lx) < 1e-4 and abs(ts.dimensions[5] - gamma) < 1e-3,
                   f"frame {k}: the sheared cell reads as a triclinic box (gamma {ts.dimensions[5]:.4f} deg)")
-    return check.finish("interoperability: h5py and MDAnalysis read the run file")
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -10,23 +10,24 @@ of t_n in the force at step n.
 
 Usage: crosscheck.py BUILD_DIR [--workdir DIR]
 """
-import argparse
 import os
 import shutil
 import subprocess
 import sys
-import tempfile
 
 import h5py
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "support"))
+from checklist import setup  # noqa: E402
 
 
-def run(cmd, **kw):
+def run(check, cmd, **kw):
+    """The command's output; the test ends (a failed check) when the command fails."""
     res = subprocess.run(cmd, capture_output=True, text=True, **kw)
-    if res.returncode != 0:
-        sys.exit(f"FAILED: {' '.join(cmd)}\n{res.stdout[-2000:]}\n{res.stderr[-2000:]}")
+    check.require(res.returncode == 0, f"{os.path.basename(cmd[0])} {' '.join(cmd[1:])}",
+                  f"{res.stdout[-2000:]}\n{res.stderr[-2000:]}")
     return res.stdout
 
 
@@ -118,27 +119,16 @@ def rel(diff, reference):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("build")
-    ap.add_argument("--workdir")
-    ap.add_argument("--steps", type=int, default=1000)
-    args = ap.parse_args()
-    args.build = os.path.abspath(args.build)
-    sim = os.path.join(args.build, "tools", "dem-sim")
-    export = os.path.join(args.build, "tools", "dem-export")
+    t = setup(__doc__, "LAMMPS cross-check",
+              lambda ap: ap.add_argument("--steps", type=int, default=1000, help="steps of each run"))
+    args, sim, export, check = t.args, t.sim, t.export, t.check
     lmp = shutil.which("lmp")
-    if lmp is None:
-        sys.exit("FAILED: stock LAMMPS (`lmp`, Debian package lammps) is not installed")
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-xcheck-")
-    os.makedirs(work, exist_ok=True)
-    os.chdir(work)
-    for f in os.listdir(work):
-        os.remove(os.path.join(work, f))
+    check.require(lmp is not None, "stock LAMMPS (`lmp`, Debian package lammps) is installed")
 
     # A sheared, flowing state: velocities, spins and contacts everywhere.
-    run([sim, "--N", "256", "--phi", "0.80", "--shear-rate", "1e-2", "--steps", "2000",
+    run(check, [sim, "--N", "256", "--phi", "0.80", "--shear-rate", "1e-2", "--steps", "2000",
          "--relax-ke", "1e-6", "--out", "prep.h5", "-q"])
-    run([export, "prep.h5", "--format", "lammps-data", "--out", "flowing.data"])
+    run(check, [export, "prep.h5", "--format", "lammps-data", "--out", "flowing.data"])
     header, atoms, vels, lx, ly, start_tilt = read_data("flowing.data")
     # No pair may interact across the y boundary at step 0: LAMMPS's set-up force already sees the
     # tilt it is given, which is one step ahead (see in.crosscheck). Later contacts across the
@@ -152,17 +142,16 @@ def main():
     print(f"{len(drop)} disks removed so that no pair touches across the y boundary at step 0")
     write_data("start.data", header, atoms, vels, start_tilt)
 
-    failures = []
     K = args.steps
     for rate in ("0", "1e-1"):
         tag = "rate" + rate
         write_data(tag + "-lammps.data", header, atoms, vels, start_tilt + float(rate) * ly * 0.0025)
-        log = run([lmp, "-in", os.path.join(HERE, "in.crosscheck"), "-var", "data", tag + "-lammps.data",
+        log = run(check, [lmp, "-in", os.path.join(HERE, "in.crosscheck"), "-var", "data", tag + "-lammps.data",
                    "-var", "rate", rate, "-var", "steps", str(K), "-var", "every", str(K),
                    "-var", "dump", tag + ".dump", "-log", "none"])
         dump = read_dump(tag + ".dump")
         virial = lammps_virial(log)
-        run([sim, "--from-lammps", "start.data", "--shear-rate", rate, "--steps", str(K),
+        run(check, [sim, "--from-lammps", "start.data", "--shear-rate", rate, "--steps", str(K),
              "--frame-interval", str(K), "--sample-interval", str(K), "--out", tag + ".h5", "-q"])
         with h5py.File(tag + ".h5", "r") as f:
             obs = f["observables"]
@@ -170,7 +159,7 @@ def main():
             ours_p = obs["pressure"]["value"][:] - obs["pressure_kinetic"]["value"][:]
             steps = obs["shear_stress"]["step"][:]
         for frame_index, step in ((0, 0), (1, K)):
-            run([export, tag + ".h5", "--frame", str(frame_index), "--out", f"{tag}-{step}.csv"])
+            run(check, [export, tag + ".h5", "--frame", str(frame_index), "--out", f"{tag}-{step}.csv"])
             ours = read_csv(f"{tag}-{step}.csv")
             box, theirs = dump[step]
             assert np.array_equal(ours["id"], theirs["id"])
@@ -201,19 +190,11 @@ def main():
             if step == K and rate != "0":
                 touching = cross_boundary_pairs(ours["x"], ours["y"], 0.5 * ours["diameter"], lx, ly,
                                                 offset % lx, 0.0)
-                print(f"rate={rate:>5} step={step:4d} {len(touching)} contacts across the y boundary")
-                if not touching:
-                    failures.append("no contact formed across the y boundary: Lees-Edwards untested")
+                check(touching, f"rate={rate:>5} step={step:4d} {len(touching)} contacts across the y boundary "
+                                "(none: Lees-Edwards untested)")
             for name, (err, tol) in checks.items():
-                status = "ok" if err <= tol else "FAIL"
-                print(f"rate={rate:>5} step={step:4d} {name:20s} max error {err:.3e} (tolerance {tol:.0e}) {status}")
-                if err > tol:
-                    failures.append(f"{tag} step {step} {name}")
-    if failures:
-        print("FAILED:", ", ".join(failures))
-        return 1
-    print("LAMMPS cross-check: all quantities agree")
-    return 0
+                check(err <= tol, f"rate={rate:>5} step={step:4d} {name:20s} max error {err:.3e} (tolerance {tol:.0e})")
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -12,7 +12,6 @@
 
 Usage: check_restart.py BUILD_DIR [--workdir DIR] [--kills K]
 """
-import argparse
 import json
 import os
 import random
@@ -21,16 +20,13 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
 import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checklist import Checklist, digest, run  # noqa: E402
-
-check = Checklist()
+from checklist import digest, run, setup  # noqa: E402
 
 
 def final_state(path):
@@ -58,18 +54,9 @@ def events(path, log):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("build")
-    ap.add_argument("--workdir")
-    ap.add_argument("--kills", type=int, default=4)
-    args = ap.parse_args()
-    build = os.path.abspath(args.build)
-    sim = os.path.join(build, "tools", "dem-sim")
-    log = os.path.join(build, "tools", "dem-log")
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-restart-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    os.chdir(work)
+    t = setup(__doc__, "restart checks",
+              lambda ap: ap.add_argument("--kills", type=int, default=4, help="SIGKILLs of the long run"))
+    args, build, sim, log, check = t.args, t.build, t.sim, t.log, t.check
 
     base = ["--N", "200", "--phi", "0.80", "--relax-ke", "1e-6", "--sample-interval", "100",
             "--frame-interval", "500", "-q"]
@@ -271,7 +258,7 @@ def main():
     r = run([sim] + base + ["--steps", "10", "--out", "/proc/no-such-dir/x.h5"])
     check(r.returncode != 0 and "/proc/no-such-dir/x.h5" in r.stderr, "an unwritable output path is reported")
 
-    return check.finish("restart checks: all passed")
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -19,8 +19,9 @@ from the first run, without USER), then walks each produced file with h5py and c
       major version with a message naming both versions; dem-sim --verify reproduces every
       checkpoint segment; no <file>.partial is left behind.
 
-Prints one line per mismatch and exits 1 if there is any; the last line reads
-'schema check: N entries, M mismatches'.
+Prints one line per mismatch, then 'schema check: N entries, M mismatches', and exits 1 if there
+is any; the last line is the shared checklist's 'schema conformance: N passed, M failed' (one
+check for the specification's tables, one per run file).
 
 Usage: check_schema.py BUILD_DIR [--workdir DIR] [--spec SPEC.md] [--file RUN.h5 ...]
   --workdir  where the run files go (default: a temporary directory, removed unless a check fails)
@@ -30,7 +31,6 @@ Usage: check_schema.py BUILD_DIR [--workdir DIR] [--spec SPEC.md] [--file RUN.h5
           restarted nor stopped early)
 Needs numpy and h5py: run it with the system Python (/usr/bin/python3).
 """
-import argparse
 import json
 import math
 import os
@@ -38,10 +38,12 @@ import re
 import shutil
 import subprocess
 import sys
-import tempfile
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checklist import setup  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_SPEC = os.path.normpath(os.path.join(HERE, "..", "..", "schemas", "run-file.md"))
@@ -890,54 +892,48 @@ def check_verify(sim, path, report):
 
 
 # -------------------------------------------------------------------------------------- main
-def run(cmd, cwd, user=None):
-    """Runs cmd in cwd with USER set to `user` (None: USER removed from the environment)."""
+def run(check, cmd, cwd, user=None):
+    """Runs cmd in cwd with USER set to `user` (None: USER removed from the environment); the test
+    ends (a failed check) when it fails."""
     env = {k: v for k, v in os.environ.items() if k != "USER"}
     if user is not None:
         env["USER"] = user
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=env)
-    if r.returncode != 0:
-        sys.exit(f"FAILED: {' '.join(cmd)}\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}")
+    check.require(r.returncode == 0, f"{os.path.basename(cmd[0])} {' '.join(cmd[1:])}",
+                  f"{r.stdout[-2000:]}\n{r.stderr[-2000:]}")
+
+
+def options(ap):
+    # Absolute before setup() changes into the working directory.
+    ap.add_argument("--spec", default=DEFAULT_SPEC, type=os.path.abspath, help="specification to check against")
+    ap.add_argument("--file", nargs="+", type=os.path.abspath,
+                    help="check these run files instead of running dem-sim")
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("build", help="CMake build directory (holds tools/dem-sim and tools/dem-export)")
-    ap.add_argument("--workdir", help="where to write the run files (default: a new temporary directory)")
-    ap.add_argument("--spec", default=DEFAULT_SPEC, help="specification to check against")
-    ap.add_argument("--file", nargs="+", help="check these run files instead of running dem-sim")
-    args = ap.parse_args()
+    t = setup(__doc__, "schema conformance", options)
+    args, sim, export, check = t.args, t.sim, t.export, t.check
 
     spec, spec_problems = parse_spec(args.spec)
     for p in spec_problems:
         print(p)
+    check(not spec_problems, f"{args.spec}: {len(spec)} entries, {len(spec_problems)} problems in its tables")
     mismatches = len(spec_problems)
 
-    build = os.path.abspath(args.build)
-    sim = os.path.join(build, "tools", "dem-sim")
-    export = os.path.join(build, "tools", "dem-export")
     targets = []  # (label, path, scene text or None, expected author or None, fresh or None, check reader)
     if args.file:
-        temporary, work = False, None
-        targets = [(os.path.basename(p), os.path.abspath(p), None, None, None, False) for p in args.file]
+        targets = [(os.path.basename(p), p, None, None, None, False) for p in args.file]
     else:
         for tool in (sim, export):
-            if not os.access(tool, os.X_OK):
-                sys.exit(f"FAILED: {tool} not found (build the project first)")
-        temporary = not args.workdir
-        work = os.path.abspath(args.workdir or tempfile.mkdtemp(prefix="dem-schema-"))
-        os.makedirs(work, exist_ok=True)
-        for name in ("tiny.scene", "prepared.h5", "start.data", "from-lammps.h5", "prepared.h5.partial",
-                     "from-lammps.h5.partial"):
-            if os.path.exists(os.path.join(work, name)):
-                os.remove(os.path.join(work, name))
+            check.require(os.access(tool, os.X_OK), f"{tool} is built")
+        work = t.work
         with open(os.path.join(work, "tiny.scene"), "w", encoding="utf-8") as f:
             f.write(SCENE)
         # checkpoints at 0, 75 (neither frame nor sample), 150 (sample), 200 (frame)
-        run([sim, "tiny.scene", "--steps", "200", "--sample-interval", "50", "--frame-interval", "100",
+        run(check, [sim, "tiny.scene", "--steps", "200", "--sample-interval", "50", "--frame-interval", "100",
              "--checkpoint-interval", "75", "--out", "prepared.h5", "-q"], work, user=CHECK_USER)
-        run([export, "prepared.h5", "--format", "lammps-data", "--out", "start.data"], work)
-        run([sim, "--from-lammps", "start.data", "--shear-rate", "1e-2", "--steps", "120",
+        run(check, [export, "prepared.h5", "--format", "lammps-data", "--out", "start.data"], work)
+        run(check, [sim, "--from-lammps", "start.data", "--shear-rate", "1e-2", "--steps", "120",
              "--sample-interval", "40", "--frame-interval", "0", "--out", "from-lammps.h5", "-q"], work, user=None)
         targets = [("prepared.h5", os.path.join(work, "prepared.h5"), SCENE, CHECK_USER, True, True),
                    ("from-lammps.h5", os.path.join(work, "from-lammps.h5"), "", "unknown", True, True)]
@@ -953,13 +949,12 @@ def main():
                 report(f"{path}.partial: left behind by a finished dem-sim")
             check_reader(export, path, os.path.dirname(path), report)
             check_verify(sim, path, report)
-        print(f"{label}: {len(found)} objects and attributes, {len(report.problems)} mismatches")
+        check(not report.problems,
+              f"{label}: {len(found)} objects and attributes, {len(report.problems)} mismatches")
         mismatches += len(report.problems)
 
-    if temporary and not mismatches:
-        shutil.rmtree(work)  # keep the files only when they show a mismatch
     print(f"schema check: {len(spec)} entries, {mismatches} mismatches")
-    return 1 if mismatches else 0
+    return t.finish()  # a temporary working directory is kept only when it shows a mismatch
 
 
 if __name__ == "__main__":
