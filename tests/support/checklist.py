@@ -19,6 +19,7 @@ A script test reads
 import argparse
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -83,7 +84,7 @@ class ScriptTest:
                 shutil.rmtree(self.work, ignore_errors=True)
                 os.makedirs(self.work)
             else:
-                slug = "".join(c if c.isalnum() else "-" for c in name.lower())
+                slug = re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
                 self.work, self.temporary = tempfile.mkdtemp(prefix=f"dem-{slug}-"), True
             os.chdir(self.work)
 
