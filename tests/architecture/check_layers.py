@@ -9,19 +9,14 @@
 
 Usage: check_layers.py BUILD_DIR SOURCE_DIR [--workdir DIR] [--no-build]
 """
-import argparse
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checklist import Checklist, run  # noqa: E402
-
-check = Checklist()
+from checklist import run, setup  # noqa: E402
 
 # What each part of the tree may include (by the included file's folder prefix).
 CORE, FORMAT, ENGINE, PROTOCOL = "libdem/core", "libdem/format", "libdem/engine", "libdem/protocol"
@@ -82,16 +77,9 @@ def cycles(edges):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("build")
-    ap.add_argument("source")
-    ap.add_argument("--workdir")
-    ap.add_argument("--no-build", action="store_true", help="the include rules only")
-    args = ap.parse_args()
-    source, build = os.path.abspath(args.source), os.path.abspath(args.build)
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-layers-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
+    t = setup(__doc__, "layers", source=True, arguments=lambda ap: ap.add_argument(
+        "--no-build", action="store_true", help="the include rules only"))
+    source, build, work, check, args = t.source, t.build, t.work, t.check, t.args
 
     upward, edges = [], {}
     for top in ("libdem", "libanalysis", "tools"):
@@ -134,7 +122,7 @@ def main():
             full = run([os.path.join(build, "tools", tool), sample] + extra)
             check(mine.returncode == 0 and mine.stdout == full.stdout and mine.stdout,
                   f"{tool} without the engine reads the 1.{minor} sample as the full build does")
-    return check.finish("the layers hold and the format stands alone")
+    return t.finish()
 
 
 if __name__ == "__main__":

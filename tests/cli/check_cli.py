@@ -8,44 +8,34 @@ LAMMPS data files that dem-sim reads back to the same state.
 
 Usage: check_cli.py BUILD_DIR [--workdir DIR]
 """
-import argparse
 import os
 import shutil
 import sys
-import tempfile
 
 import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checklist import Checklist, digest, run  # noqa: E402
-
-check = Checklist()
+from checklist import digest, run, setup  # noqa: E402
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("build")
-    ap.add_argument("--workdir")
-    args = ap.parse_args()
-    build = os.path.abspath(args.build)
-    sim = os.path.join(build, "tools", "dem-sim")
-    export = os.path.join(build, "tools", "dem-export")
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-cli-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    os.chdir(work)
+    t = setup(__doc__, "CLI checks")
+    build, sim, export, check = t.build, t.sim, t.export, t.check
 
     small = ["--N", "64", "--phi", "0.8", "--relax-ke", "1e-5", "-q"]
 
-    # --help lists every scene key with its default and unit.
+    # Every key with its default as written and its unit: tests/cli/check_parameters.py.
     h = run([sim, "--help"])
-    keys = ["N", "phi", "attraction", "shear-rate", "strain", "steps", "dt", "seed", "threads", "out",
-            "kn", "kt", "mu", "gamma-n", "from-lammps", "sample-interval", "frame-interval"]
-    check(h.returncode == 0 and all(f"--{k} arg (=" in h.stdout for k in keys if k not in ("from-lammps", "out"))
-          and "--from-lammps arg" in h.stdout and "--out arg (=run.h5)" in h.stdout,
-          "dem-sim --help lists every key with its default")
-    check("[sqrt(kn/m0)]" in h.stdout and "[d0]" in h.stdout, "dem-sim --help gives units")
+    check(h.returncode == 0 and h.stdout.startswith("dem-sim [SCENE]"), "dem-sim --help prints the synopsis")
+    for tool in (sim, export, t.log):
+        v = run([tool, "--version"])
+        check(v.returncode == 0 and v.stdout.startswith(os.path.basename(tool) + " (dem2d) "),
+              f"{os.path.basename(tool)} --version")
+        u = run([tool, "--no-such-option"])
+        lines = [l for l in u.stderr.splitlines() if l.strip()]
+        check(u.returncode == 2 and len(lines) == 1 and lines[0].startswith(os.path.basename(tool) + ": error: "),
+              f"{os.path.basename(tool)}: an unknown option is bad usage, exit 2, one line: {lines[:1]}")
 
     # Bad input: one line on stderr naming the culprit, non-zero exit, no output file.
     bad = {
@@ -239,7 +229,7 @@ def main():
     check(v.returncode == 4 and differing and all("no complete neighbour-list record" in l for l in differing),
           "--verify of a schema-1.1 file names the missing list record where a segment differs")
 
-    return check.finish("CLI checks: all passed")
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -9,19 +9,14 @@
 
 Usage: check_json.py BUILD_DIR SOURCE_DIR [--workdir DIR]
 """
-import argparse
 import json
 import os
-import shutil
 import sys
-import tempfile
 
 import h5py
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checklist import Checklist, run  # noqa: E402
-
-check = Checklist()
+from checklist import run, setup  # noqa: E402
 CELL = 4095  # bytes of an event detail (schemas/run-file.md: 4096 with the NUL)
 
 
@@ -41,18 +36,9 @@ def well_formed(events):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("build")
-    ap.add_argument("source")
-    ap.add_argument("--workdir")
-    args = ap.parse_args()
-    tools = os.path.join(os.path.abspath(args.build), "tools")
-    sim, log = os.path.join(tools, "dem-sim"), os.path.join(tools, "dem-log")
-    data = os.path.join(os.path.abspath(args.source), "tests", "data")
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-json-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    os.chdir(work)
+    t = setup(__doc__, "JSON outputs", source=True)
+    sim, log, check = t.sim, t.log, t.check
+    data = os.path.join(t.source, "tests", "data")
 
     for minor in range(4):
         sample = os.path.join(data, f"run-schema-1.{minor}.h5")
@@ -92,7 +78,7 @@ def main():
     check("\ufffd" not in message, "no character was cut in two")
     rc, events, why = events_of(log, out)
     check(rc == 0 and well_formed(events), f"dem-log --json of that run parses {why}")
-    return check.finish("all JSON checks passed")
+    return t.finish()
 
 
 if __name__ == "__main__":

@@ -10,19 +10,14 @@
 
 Usage: check_parameters.py BUILD_DIR SOURCE_DIR [--workdir DIR]
 """
-import argparse
 import os
 import re
-import shutil
 import sys
-import tempfile
 
 import h5py
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checklist import Checklist, run  # noqa: E402
-
-check = Checklist()
+from checklist import run, setup  # noqa: E402
 
 TABLE = "libdem/core/run_parameters.cpp"
 # A key's name as a string literal outside the table, and why that is not a second definition.
@@ -49,17 +44,8 @@ def table_rows(markdown):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("build")
-    ap.add_argument("source")
-    ap.add_argument("--workdir")
-    args = ap.parse_args()
-    sim = os.path.join(os.path.abspath(args.build), "tools", "dem-sim")
-    source = os.path.abspath(args.source)
-    work = args.workdir or tempfile.mkdtemp(prefix="dem-params-")
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    os.chdir(work)
+    t = setup(__doc__, "parameter table", source=True)
+    sim, source, check = t.sim, t.source, t.check
 
     keys = run([sim, "--keys"])
     check(keys.returncode == 0 and keys.stdout.startswith("| key | default | unit | meaning |"),
@@ -118,7 +104,7 @@ def main():
             check(float(attrs["attraction"]) == 1e-3 and int(attrs["N"]) == 64
                   and float(attrs["phi"]) == 0.8 and float(attrs["dt"]) == 2.5e-3,
                   "what the scene file set is what the run file stores")
-    return check.finish("all parameter-table checks passed")
+    return t.finish()
 
 
 if __name__ == "__main__":
