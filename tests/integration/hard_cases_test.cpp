@@ -14,12 +14,7 @@
 namespace {
 
 using demtest::Disk;
-
-dem::Simulation makeSimulation(const std::vector<Disk>& disks, double box, double rate,
-                               const dem::ContactParameters& c) {
-    return dem::Simulation(demtest::makeParticles(disks),
-                           dem::LeesEdwardsBox(box, box, rate, 2.5e-3), c, {});
-}
+using demtest::makeSimulation;
 
 dem::Simulation preparedSystem(int n, double phi, double attraction, double rate,
                                std::uint64_t seed) {

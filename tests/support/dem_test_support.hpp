@@ -43,6 +43,13 @@ inline dem::Particles makeParticles(const std::vector<Disk>& disks) {
     return p;
 }
 
+/// Disks in a square box of side `box` sheared at `rate` (dt 2.5e-3), default engine settings.
+inline dem::Simulation makeSimulation(const std::vector<Disk>& disks, double box, double rate,
+                                      const dem::ContactParameters& c) {
+    return dem::Simulation(makeParticles(disks), dem::LeesEdwardsBox(box, box, rate, 2.5e-3), c,
+                           {});
+}
+
 inline dem::ContactParameters contactParameters(double kn, double kt, double mu, double gamma_n,
                                                 double attraction) {
     dem::ContactParameters c;

@@ -15,12 +15,7 @@
 namespace {
 
 using demtest::Disk;
-
-dem::Simulation makeSimulation(const std::vector<Disk>& disks, double box, double rate,
-                               const dem::ContactParameters& c) {
-    return dem::Simulation(demtest::makeParticles(disks),
-                           dem::LeesEdwardsBox(box, box, rate, 2.5e-3), c, {});
-}
+using demtest::makeSimulation;
 
 // Guards: a grazing contact (overlap 1e-12 d0) gives finite, Coulomb-bounded forces and torques.
 // The disks spin in the same sense and do not translate, so the contact lasts and slides (v_t =

@@ -1,4 +1,4 @@
-// The halo between the threads of a team (parallel/record_halo.hpp): each thread imports exactly
+// The halo between the threads of a team (sim/record_halo.hpp): each thread imports exactly
 // the records outside its range that its blocks' list entries read, those entries point at its
 // own copies while the team runs, the copies carry the owners' bits, and the list is put back as
 // it was. Played here by one thread for a team of three, each thread's part in turn.
@@ -6,7 +6,7 @@
 
 #include "libdem/engine/contact/force_field.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
-#include "libdem/engine/parallel/record_halo.hpp"
+#include "libdem/engine/sim/record_halo.hpp"
 #include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>

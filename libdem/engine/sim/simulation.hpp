@@ -11,8 +11,8 @@
 #include "libdem/engine/neighbor/skin_policy.hpp"
 #include "libdem/engine/observe/measure.hpp"
 #include "libdem/engine/observe/virial_sample.hpp"
-#include "libdem/engine/parallel/record_halo.hpp"
 #include "libdem/engine/parallel/team.hpp"
+#include "libdem/engine/sim/record_halo.hpp"
 
 #include <cstdint>
 #include <stdexcept>
