@@ -65,6 +65,9 @@ add_test(NAME json_outputs
 add_test(NAME layers_and_format_alone
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/layers)
+add_test(NAME threads_and_values
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robustness/check_threads_and_values.py
+                 ${PROJECT_BINARY_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/threads-and-values)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 
@@ -77,7 +80,7 @@ add_test(NAME portable_build_matches_native
 # The script tests drive the built tools as a user does: the system layer.
 set(dem_system_tests lammps_crosscheck cli_checks restart_and_crash_safety reader_mutation_fuzz
     interop_h5py_mdanalysis portable_build_matches_native parameter_table json_outputs
-    layers_and_format_alone)
+    layers_and_format_alone threads_and_values)
 if(TEST schema_conformance)
   list(APPEND dem_system_tests schema_conformance)
 endif()

@@ -4,9 +4,13 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+
 #include <type_traits>
+#include <unistd.h>
 
 #include <boost/program_options.hpp>
 #include <sstream>
@@ -14,6 +18,15 @@
 
 namespace dem {
 namespace {
+
+/// Peak memory of a run per particle, measured at N = 524288 (docs/performance.md): the list,
+/// its springs, the kernel's records, the particle arrays and the frame buffers.
+constexpr double kBytesPerParticle = 1330.0;
+
+double physicalMemoryBytes() {
+    const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
+}
 
 [[noreturn]] void bad(const std::string& key, double value, const std::string& rule) {
     std::ostringstream m;
@@ -38,14 +51,26 @@ std::int64_t RunParameters::targetStepFrom(std::int64_t step, double accumulated
 
 void RunParameters::validate() const {
     if (from_lammps.empty()) {
-        if (n < 2) bad("N", n, "need at least 2 particles");
+        if (n < 2) bad("N", n, "must be at least 2");
+        const double need = kBytesPerParticle * static_cast<double>(n);
+        const double have = physicalMemoryBytes();
+        if (have > 0.0 && need > have) {
+            std::ostringstream m;
+            m << std::fixed;
+            m.precision(1);
+            m << "N = " << n << ": must fit in this machine's memory: a run needs about "
+              << need / 1073741824.0 << " GiB (" << static_cast<int>(kBytesPerParticle)
+              << " bytes a particle), and the machine has " << have / 1073741824.0 << " GiB";
+            throw std::invalid_argument(m.str());
+        }
         if (!(phi > 0.0 && phi < 1.0)) bad("phi", phi, "must lie in (0, 1)");
         if (!(diameter_ratio >= 1.0)) bad("diameter-ratio", diameter_ratio, "must be >= 1");
     }
     if (contact.attraction < 0.0 || !std::isfinite(contact.attraction))
         bad("attraction", contact.attraction, "must be >= 0");
     if (contact.attraction > 0.5)
-        bad("attraction", contact.attraction, "exceeds 0.5: the model is a short-range attraction");
+        bad("attraction", contact.attraction,
+            "must be at most 0.5 (the model is a short-range attraction)");
     if (!(contact.kn > 0.0) || !std::isfinite(contact.kn)) bad("kn", contact.kn, "must be > 0");
     if (!(contact.kt >= 0.0) || !std::isfinite(contact.kt)) bad("kt", contact.kt, "must be >= 0");
     if (!(contact.mu >= 0.0) || !std::isfinite(contact.mu)) bad("mu", contact.mu, "must be >= 0");
@@ -53,15 +78,16 @@ void RunParameters::validate() const {
         bad("gamma-n", contact.gamma_n, "must be >= 0");
     if (contact.mu > 0.0 && contact.kt == 0.0)
         bad("kt", 0.0,
-            "with mu > 0: Coulomb friction needs a tangential spring (set kt > 0, or mu = 0 for "
-            "frictionless disks)");
+            "must be > 0 with mu > 0: Coulomb friction needs a tangential spring (or set mu = 0 "
+            "for frictionless disks)");
     if (!(dt > 0.0) || !std::isfinite(dt)) bad("dt", dt, "must be > 0");
     if (!std::isfinite(shear_rate)) bad("shear-rate", shear_rate, "must be finite");
     if (steps < -1) bad("steps", static_cast<double>(steps), "must be >= 0");
     if (steps < 0) {
         if (!(strain >= 0.0) || !std::isfinite(strain)) bad("strain", strain, "must be >= 0");
         if (shear_rate == 0.0)
-            bad("shear-rate", 0.0, "is zero, so the strain target cannot be reached: give --steps");
+            bad("shear-rate", 0.0,
+                "must not be 0 with a strain target (it cannot be reached): give --steps");
     }
     if (!(skin > 0.0)) bad("skin", skin, "must be > 0");
     if (!(overlap_guard >= 0.0 && overlap_guard < 1.0))
@@ -72,7 +98,7 @@ void RunParameters::validate() const {
         bad("frame-interval", static_cast<double>(frame_interval), "must be >= 0");
     if (!(window_end >= window_start)) bad("window-end", window_end, "must be >= window-start");
     if (profile_bins < 0) bad("profile-bins", profile_bins, "must be >= 0");
-    if (threads < 1) bad("threads", threads, "must be >= 1");
+    if (threads < 0) bad("threads", threads, "must be >= 0 (0: every CPU this process may use)");
     if (!(relax_ke > 0.0)) bad("relax-ke", relax_ke, "must be > 0");
     if (relax_drag < 0.0) bad("relax-drag", relax_drag, "must be >= 0");
     if (relax_max_steps < 1)
@@ -83,11 +109,11 @@ void RunParameters::validate() const {
     if (checkpoint_wall < 0.0) bad("checkpoint-wall", checkpoint_wall, "must be >= 0");
     if (seed > static_cast<std::uint64_t>(INT64_MAX))
         bad("seed", static_cast<double>(seed), "must be < 2^63");
-    if (out.empty()) throw std::invalid_argument("out: an output file name is required");
+    if (out.empty()) throw std::invalid_argument("out = : must name an output file");
     if (from_lammps.find_first_of("#\n\r") != std::string::npos)
         throw std::invalid_argument("from-lammps = " + from_lammps +
-                                    ": a path with '#' or a line break cannot be stored in the "
-                                    "run's parameter text (rename the file)");
+                                    ": must not hold '#' or a line break (the run's parameter "
+                                    "text could not store it; rename the file)");
 }
 
 namespace {
@@ -121,7 +147,17 @@ ParameterSpec key(const char* name, const char* default_text, const char* unit, 
             },
             [access, name](RunParameters& p, const ParameterValue& v) {
                 auto& field = access(p);
-                field = static_cast<std::remove_reference_t<decltype(field)>>(as<Stored>(v, name));
+                using Field = std::remove_reference_t<decltype(field)>;
+                const Stored stored = as<Stored>(v, name);
+                if constexpr (std::is_integral_v<Field>) {
+                    // A value the field cannot hold is refused, never wrapped.
+                    if (!std::in_range<Field>(stored))
+                        throw std::invalid_argument(
+                            std::string(name) + " = " + std::to_string(stored) + ": must lie in [" +
+                            std::to_string(std::numeric_limits<Field>::min()) + ", " +
+                            std::to_string(std::numeric_limits<Field>::max()) + "]");
+                }
+                field = static_cast<Field>(stored);
             },
             ParameterValue(Stored{}).index()};
 }
@@ -229,8 +265,11 @@ const std::vector<ParameterSpec>& parameterTable() {
             "checkpoint-wall", "600", "s", "wall-clock seconds between checkpoints; 0: off", kFree,
             kStored, [](RunParameters & p) -> auto& { return p.checkpoint_wall; }),
         key<I>(
-            "threads", "1", "-", "OpenMP threads (results are bitwise independent of it)", kFree,
-            kInvocation, [](RunParameters & p) -> auto& { return p.threads; }),
+            "threads", "0", "-",
+            "OpenMP threads; 0: OMP_NUM_THREADS if set, else every CPU this process may use (its "
+            "affinity mask). More than those CPUs are cut to them (see --oversubscribe); the "
+            "results do not depend on the count",
+            kFree, kInvocation, [](RunParameters & p) -> auto& { return p.threads; }),
         key<S>(
             "out", "run.h5", "path",
             "output run file; an existing one is never replaced unless --overwrite is given", kFree,
@@ -273,7 +312,7 @@ ParameterValue parseValue(const ParameterSpec& spec, const std::string& text) {
         }
     } catch (const std::exception&) {
     }
-    throw std::invalid_argument(std::string(spec.name) + ": '" + text + "' is not " +
+    throw std::invalid_argument(std::string(spec.name) + " = " + text + ": must be " +
                                 (spec.type == 0 ? "an integer" : "a number"));
 }
 

@@ -4,6 +4,7 @@
 #include "progress.hpp"
 
 #include "libanalysis/stats/window_average.hpp"
+#include "libdem/engine/parallel/team.hpp"
 #include "libdem/format/run_file_reader.hpp"
 #include "libdem/protocol/run_protocol.hpp"
 
@@ -32,6 +33,28 @@ std::string readScene(const std::string& path) {
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
+}
+
+/// The threads a run uses: `requested`, or for 0 OMP_NUM_THREADS if set, else every CPU of the
+/// process's affinity mask; more than those CPUs are cut to them with a warning (a thread beyond
+/// the CPUs can only wait for the others at every step), unless `oversubscribe`.
+int threadsToRun(int requested, bool oversubscribe) {
+    const int cpus = dem::parallel::usableCpus();
+    int threads = requested;
+    if (threads == 0) {
+        const char* env = std::getenv("OMP_NUM_THREADS");
+        const int from_env = env ? std::atoi(env) : 0;
+        threads = from_env > 0 ? from_env : cpus;
+    }
+    if (threads > cpus && !oversubscribe) {
+        std::cerr << "dem-sim: warning: threads = " << threads << " exceeds the " << cpus
+                  << " CPUs this process may use (its affinity mask): running " << cpus
+                  << ", as more would only wait for each other (the results do not depend on "
+                     "the count; --oversubscribe runs "
+                  << threads << ")\n";
+        threads = cpus;
+    }
+    return threads;
 }
 
 std::string recordedKeys() {
@@ -104,7 +127,8 @@ int main(int argc, char** argv) {
                       "and/or --key value; the command line wins), continues a run from a "
                       "checkpoint, or verifies a run file by replay."};
     std::string scene_path;
-    bool overwrite = false, quiet = false, record_change = false, keys = false;
+    bool overwrite = false, quiet = false, record_change = false, keys = false,
+         oversubscribe = false;
     std::string restart_file, verify_file;
     long long from_checkpoint = -1;
     t.options.add_options()(
@@ -123,7 +147,10 @@ int main(int argc, char** argv) {
                       "replay FILE from each checkpoint to the next and report whether the stored "
                       "state is reproduced bit for bit")(
         "keys", po::bool_switch(&keys), "print the scene keys as a Markdown table and exit")(
-        "quiet,q", po::bool_switch(&quiet), "no progress output");
+        "oversubscribe", po::bool_switch(&oversubscribe),
+        "run as many threads as --threads asks even beyond the CPUs this process may use (to "
+        "measure what that costs; the results are the same)")("quiet,q", po::bool_switch(&quiet),
+                                                              "no progress output");
     const std::string units = " (units: d0, m0, kn, sqrt(m0/kn))";
     const po::options_description scene = dem::parameterOptions(
         "Scene keys (scene file `key = value`, or --key value)" + units, dem::KeyScope::Stored);
@@ -167,6 +194,7 @@ int main(int argc, char** argv) {
             return differing ? 4 : 0;
         }
 
+        params.threads = threadsToRun(params.threads, oversubscribe);
         omp_set_num_threads(params.threads);
         std::signal(SIGINT, onStopSignal);
         std::signal(SIGTERM, onStopSignal);

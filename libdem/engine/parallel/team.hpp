@@ -7,12 +7,15 @@
 // docs/notes/2026-12-code-comment-figures.md).
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
+
+#include <sched.h>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -161,21 +164,39 @@ private:
     std::vector<double> last_;
 };
 
+/// CPUs this process may run on: its affinity mask (what a batch system's cgroup or `taskset`
+/// allows), not the machine's count; at least 1.
+inline int usableCpus() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+    return std::max(1, CPU_COUNT(&set));
+}
+
 /// A barrier for a fixed team, each thread named by its number. Each arrival publishes the
 /// thread's own epoch (its own cache line) and waits until every other thread's has reached it:
 /// what a thread wrote before arriving is visible to all after (release, acquire). A waiter spins
-/// briefly, then sleeps on the epoch (std::atomic wait), so an oversubscribed machine is not
-/// starved by spinning threads.
+/// for at most kSpinSeconds, then sleeps on the epoch (std::atomic wait, a futex), so that a
+/// thread waiting for one that has no core gives its core up. A team larger than the CPUs it may
+/// use (oversubscribed) does not spin at all: the thread it waits for cannot run while it spins.
 class TeamBarrier {
 public:
+    /// The longest spin before sleeping: longer than a step's usual imbalance between threads,
+    /// far shorter than a scheduler's time slice.
+    static constexpr double kSpinSeconds = 50e-6;
+
     /// For teams of up to `capacity` threads; the team is that large until setSize().
     explicit TeamBarrier(int capacity)
         : capacity_(capacity), team_(capacity),
           epochs_(std::make_unique<PaddedEpoch[]>(static_cast<std::size_t>(capacity))) {}
 
     /// The team that will use it (OpenMP may start fewer threads than asked for), before any
-    /// arrival; allocates nothing, so a parallel region may call it.
-    void setSize(int team) { team_ = team < capacity_ ? team : capacity_; }
+    /// arrival; allocates nothing, so a parallel region may call it. `spin`: whether waiters may
+    /// spin before sleeping (false for a team larger than its CPUs).
+    void setSize(int team, bool spin = true) {
+        team_ = team < capacity_ ? team : capacity_;
+        spin_ = spin;
+    }
     int size() const { return team_; }
 
     void arriveAndWait(int t) {
@@ -191,13 +212,19 @@ private:
     struct alignas(64) PaddedEpoch {
         std::atomic<std::uint64_t> value{0};
     };
-    static void waitFor(std::atomic<std::uint64_t>& other, std::uint64_t epoch) {
-        constexpr int kSpins = 4096; // a spin outlasts a step's usual imbalance; longer waits sleep
-        for (int spin = 0; spin < kSpins; ++spin) {
-            if (other.load(std::memory_order_acquire) >= epoch) return;
+    void waitFor(std::atomic<std::uint64_t>& other, std::uint64_t epoch) const {
+        if (spin_) {
+            // The clock is read once per 64 pauses: a pause takes tens to a hundred cycles,
+            // depending on the processor, so a count alone would not bound the time.
+            const auto until =
+                std::chrono::steady_clock::now() + std::chrono::duration<double>(kSpinSeconds);
+            for (int spin = 0;; ++spin) {
+                if (other.load(std::memory_order_acquire) >= epoch) return;
 #if defined(__x86_64__) || defined(__i386__)
-            _mm_pause();
+                _mm_pause();
 #endif
+                if ((spin & 63) == 63 && std::chrono::steady_clock::now() >= until) break;
+            }
         }
         for (std::uint64_t seen = other.load(std::memory_order_acquire); seen < epoch;
              seen = other.load(std::memory_order_acquire))
@@ -206,6 +233,7 @@ private:
 
     int capacity_;
     int team_;
+    bool spin_ = true;
     std::unique_ptr<PaddedEpoch[]> epochs_;
 };
 

@@ -15,6 +15,31 @@
 namespace dem {
 namespace {
 
+/// While it lives, OpenMP regions run with at most one thread per block of simd::kLanes particles
+/// (and so the team runs too). A thread without a block has nothing to do but wait, and such
+/// threads made the list rebuild at other steps than with fewer threads: the results were no
+/// longer the same bits on any thread count (seen with 5 threads on 64 disks).
+class ThreadsAtMost {
+public:
+    explicit ThreadsAtMost(std::size_t particles) {
+        const int blocks = static_cast<int>(
+            std::max<std::size_t>(1, (particles + simd::kLanes - 1) / simd::kLanes));
+        const int now = omp_get_max_threads();
+        if (now > blocks) {
+            restore_ = now;
+            omp_set_num_threads(blocks);
+        }
+    }
+    ~ThreadsAtMost() {
+        if (restore_ > 0) omp_set_num_threads(restore_);
+    }
+    ThreadsAtMost(const ThreadsAtMost&) = delete;
+    ThreadsAtMost& operator=(const ThreadsAtMost&) = delete;
+
+private:
+    int restore_ = 0;
+};
+
 Particles validated(Particles p) {
     if (p.size() < 2)
         throw std::invalid_argument("N = " + std::to_string(p.size()) +
@@ -83,6 +108,7 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, const ContactPar
       settings_(settings),
       list_(force_field_.interactionRange(maxRadius(particles_)), settings.skin,
             force_field_.needsHistory(), force_field_.parameters().rangeFactor()) {
+    const ThreadsAtMost threads(particles_.size());
     list_.setSkipUnreachableSlots(settings.skip_unreachable_slots);
     skin_policy_.largest = settings.skin;
     skin_policy_.adaptive = particles_.size() >= settings.adaptive_skin_from;
@@ -191,6 +217,7 @@ std::vector<double> Simulation::particlePressure() const {
 }
 
 void Simulation::restoreNeighborList(const NeighborList::BuildRecord& record) {
+    const ThreadsAtMost threads(particles_.size());
     absorbChanges();
     syncParticles();
     NeighborList::BuildRecord internal = record;
@@ -221,6 +248,7 @@ NeighborList::BuildRecord Simulation::neighborListRecord() const {
 }
 
 void Simulation::importHistory(const std::vector<ContactRecord>& records) {
+    const ThreadsAtMost threads(particles_.size());
     absorbChanges();
     dem::importHistory(list_, particles_, records);
 }
@@ -253,6 +281,7 @@ void Simulation::evaluate(bool sample, bool update_history) {
 }
 
 void Simulation::setup(bool sample) {
+    const ThreadsAtMost threads(particles_.size());
     absorbChanges();
     syncParticles();
     if (half_kick_pending_) {
@@ -269,6 +298,7 @@ void Simulation::setup(bool sample) {
 }
 
 void Simulation::step(bool sample) {
+    const ThreadsAtMost threads(particles_.size());
     absorbChanges();
     stateChanged();
     box_.setStep(box_.step() + 1);
@@ -299,6 +329,7 @@ void Simulation::finishStep(const DriftOutcome& drift, bool sample) {
 }
 
 void Simulation::advance(std::int64_t steps) {
+    const ThreadsAtMost threads(particles_.size());
     while (steps > 0) {
         absorbChanges();
         stateChanged();
@@ -317,7 +348,8 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         DriftOutcome drift[2];     ///< by the parity of the step (see RecordHalo)
         double busy_seconds = 0.0; ///< drift and kernel since the last balance
     };
-    const int capacity = std::max(1, omp_get_max_threads());
+    const int capacity = std::max(1, omp_get_max_threads()); // at most the blocks (ThreadsAtMost)
+    const int cpus = parallel::usableCpus();
     std::vector<PerThread> shared(static_cast<std::size_t>(capacity));
     parallel::TeamBarrier barrier(capacity);
     const std::size_t n = particles_.size();
@@ -341,7 +373,7 @@ Simulation::TeamSteps Simulation::runTeamSteps(std::int64_t steps) {
         const int t = omp_get_thread_num();
         const int team = omp_get_num_threads();
 #pragma omp single
-        barrier.setSize(team);
+        barrier.setSize(team, team <= cpus);
         // Each thread owns a contiguous share of the blocks and their particles: it drifts them
         // and sums their forces, and what its blocks read of the others' particles comes through
         // its halo. The shares follow the threads' measured speeds (see balance below); a new
