@@ -44,8 +44,7 @@ void validateParticles(const Particles& p, const std::string& path, const std::s
 
 /// The time-independent particle data (id, species, diameter, mass), sized for a frame or
 /// checkpoint.
-Particles readStaticParticles(hid_t f, const std::string& path) {
-    const std::string g = kParticleGroup;
+Particles readStaticParticles(hid_t f, const std::string& g, const std::string& path) {
     const std::vector<std::int64_t> ids = h5::readInts(f, g + "/id");
     const std::vector<std::int64_t> species = h5::readInts(f, g + "/species");
     const std::vector<double> diameter = h5::readDoubles(f, g + "/diameter");
@@ -81,22 +80,38 @@ RunFileReader::RunFileReader(const std::string& path)
                           std::to_string(v[1]) + " is not readable by this dem2d (schema " +
                           std::to_string(kSchemaMajor) + "." + std::to_string(kSchemaMinor) +
                           "): major versions differ");
-    frame_steps_ = h5::readInts(f, kFrameStep);
-    checkpoint_steps_ = h5::readInts(f, "/checkpoints/step");
+    // A file whose preparation was checkpointed before it finished (1.4) has no run yet: no
+    // frames, no checkpoints. Any other file has both tables, however empty.
+    preparing_ = h5::exists(f, kPreparationGroup) && !h5::exists(f, kParticleGroup);
+    if (!preparing_) {
+        frame_steps_ = h5::readInts(f, kFrameStep);
+        checkpoint_steps_ = h5::readInts(f, "/checkpoints/step");
+    }
+    if (h5::exists(f, kPreparationGroup))
+        preparation_steps_ = h5::readInts(f, std::string(kPreparationGroup) + "/checkpoints/step");
 }
 
 Checkpoint RunFileReader::checkpoint(std::size_t k) const {
-    if (k >= checkpoint_steps_.size())
-        throw std::out_of_range(path_ + ": checkpoint " + std::to_string(k) +
-                                " does not exist (file has " +
-                                std::to_string(checkpoint_steps_.size()) + ")");
+    return readCheckpoint("/checkpoints/", kParticleGroup, checkpoint_steps_, k, "checkpoint");
+}
+
+Checkpoint RunFileReader::preparationCheckpoint(std::size_t k) const {
+    return readCheckpoint(std::string(kPreparationGroup) + "/checkpoints/", kPreparationGroup,
+                          preparation_steps_, k, "preparation checkpoint");
+}
+
+Checkpoint RunFileReader::readCheckpoint(const std::string& cp, const std::string& g,
+                                         const std::vector<std::int64_t>& steps, std::size_t k,
+                                         const std::string& what) const {
+    if (k >= steps.size())
+        throw std::out_of_range(path_ + ": " + what + " " + std::to_string(k) +
+                                " does not exist (file has " + std::to_string(steps.size()) + ")");
     const hid_t f = file_.id();
-    const std::string g = kParticleGroup, cp = "/checkpoints/";
     Checkpoint c;
-    c.step = checkpoint_steps_[k];
+    c.step = steps[k];
     c.time = h5::readDoubleRows(f, cp + "time", k, 1).at(0);
     c.strain = h5::readDoubleRows(f, cp + "strain", k, 1).at(0);
-    c.particles = readStaticParticles(f, path_);
+    c.particles = readStaticParticles(f, g, path_);
     const std::size_t n = c.particles.size();
     const std::vector<double> state = h5::readDoubleRows(f, cp + "state", k, 1);
     if (state.size() != n * kStateColumns)
@@ -114,15 +129,15 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
         p.fy[i] = row[6];
         p.torque[i] = row[7];
     }
-    validateParticles(p, path_, "checkpoint " + std::to_string(k));
+    validateParticles(p, path_, what + " " + std::to_string(k));
     const std::vector<double> b = h5::readDoubleRows(f, cp + "box", k, 1);
     if (b.size() != kBoxColumns) throw h5::H5Error(path_ + ": checkpoint box must have 8 columns");
     for (double v : b)
         if (!std::isfinite(v))
-            throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+            throw h5::H5Error(path_ + ": " + what + " " + std::to_string(k) +
                               " has a non-finite box (damaged file?)");
     if (!(b[0] > 0.0 && b[1] > 0.0 && b[5] > 0.0))
-        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+        throw h5::H5Error(path_ + ": " + what + " " + std::to_string(k) +
                           " has a non-positive box or time step (damaged file?)");
     c.box = LeesEdwardsBox(b[0], b[1], b[4], b[5]);
     c.box.setOrigin(b[2], b[3]);
@@ -131,7 +146,7 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
     const std::int64_t first = h5::readIntRows(f, cp + "contact_first", k, 1).at(0);
     const std::int64_t count = h5::readIntRows(f, cp + "contact_count", k, 1).at(0);
     if (first < 0 || count < 0)
-        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) +
+        throw h5::H5Error(path_ + ": " + what + " " + std::to_string(k) +
                           " has a negative contact range");
     const std::vector<std::int64_t> pair_ids = h5::readIntRows(f, cp + "contact_ids", first, count);
     const std::vector<double> springs = h5::readDoubleRows(f, cp + "contact_springs", first, count);
@@ -139,16 +154,17 @@ Checkpoint RunFileReader::checkpoint(std::size_t k) const {
     for (std::size_t q = 0; q < c.contacts.size(); ++q)
         c.contacts[q] = {pair_ids[2 * q], pair_ids[2 * q + 1], springs[2 * q], springs[2 * q + 1]};
     if (h5::dimensions(h5::openDataset(f, cp + "parameters").id()).at(0) <= k)
-        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " has no parameters");
+        throw h5::H5Error(path_ + ": " + what + " " + std::to_string(k) + " has no parameters");
     try {
         c.parameters = parametersFromText(h5::readStringRow(f, cp + "parameters", k));
     } catch (const std::exception& e) {
-        throw h5::H5Error(path_ + ": checkpoint " + std::to_string(k) + " parameters: " + e.what());
+        throw h5::H5Error(path_ + ": " + what + " " + std::to_string(k) +
+                          " parameters: " + e.what());
     }
     if (h5::exists(f, cp + "list_build_step")) {
         const std::int64_t build_step = h5::readIntRows(f, cp + "list_build_step", k, 1).at(0);
         {
-            const std::string where = path_ + ": checkpoint " + std::to_string(k);
+            const std::string where = path_ + ": " + what + " " + std::to_string(k);
             if (build_step < 0 || build_step > c.step)
                 throw h5::H5Error(where + " has a neighbour list built at step " +
                                   std::to_string(build_step) + " (damaged file?)");
@@ -226,7 +242,7 @@ Frame RunFileReader::frame(std::size_t k) const {
     Frame fr;
     fr.step = frame_steps_[k];
     fr.time = h5::readDoubleRows(f, kFrameTime, k, 1).at(0);
-    fr.particles = readStaticParticles(f, path_);
+    fr.particles = readStaticParticles(f, kParticleGroup, path_);
     const std::size_t n = fr.particles.size();
     auto row = [&](const std::string& name, std::size_t width) {
         std::vector<double> r = h5::readDoubleRow(f, g + "/" + name + "/value", k);

@@ -35,6 +35,12 @@ public:
     const std::vector<std::int64_t>& checkpointSteps() const { return checkpoint_steps_; }
     /// Checkpoint k, reading that checkpoint's rows alone.
     Checkpoint checkpoint(std::size_t k) const;
+    /// 1.4: relaxation checkpoints of a preparation that was checkpointed (a signal, or the
+    /// wall-clock cadence); their step is the relaxation step, their particles the placement's.
+    std::size_t preparationCheckpointCount() const { return preparation_steps_.size(); }
+    Checkpoint preparationCheckpoint(std::size_t k) const;
+    /// Whether the run has begun (false for a file whose preparation has not finished).
+    bool hasRun() const { return !preparing_; }
     std::vector<Event> events() const;
     const std::string& path() const { return path_; }
 
@@ -44,6 +50,12 @@ private:
     SchemaVersion version_;
     std::vector<std::int64_t> frame_steps_;
     std::vector<std::int64_t> checkpoint_steps_;
+    std::vector<std::int64_t> preparation_steps_;
+    bool preparing_ = false;
+
+    Checkpoint readCheckpoint(const std::string& table, const std::string& static_group,
+                              const std::vector<std::int64_t>& steps, std::size_t k,
+                              const std::string& what) const;
 };
 
 } // namespace dem

@@ -29,6 +29,65 @@ void createNeighborListSeries(hid_t checkpoints, std::size_t n) {
     h5::Series::create(checkpoints, "list_skin", H5T_NATIVE_DOUBLE, {}, 64);
 }
 
+/// The columns of a checkpoint table (/checkpoints, /preparation/checkpoints) for n particles.
+void createCheckpointSeries(hid_t cp, std::size_t n_particles) {
+    const hsize_t n = n_particles;
+    h5::Series::create(cp, "step", H5T_NATIVE_INT64, {}, 64);
+    for (const char* name : kCheckpointDoubles)
+        h5::Series::create(cp, name, H5T_NATIVE_DOUBLE, {}, 64);
+    h5::Series::create(cp, "box", H5T_NATIVE_DOUBLE, {kBoxColumns}, 64);
+    h5::Series::create(cp, "box_reference_step", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp, "state", H5T_NATIVE_DOUBLE, {n, kStateColumns}, 1);
+    h5::Series::create(cp, "contact_first", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp, "contact_count", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp, "contact_ids", H5T_NATIVE_INT64, {2}, 4096);
+    h5::Series::create(cp, "contact_springs", H5T_NATIVE_DOUBLE, {2}, 4096);
+    h5::Series::create(cp, "frames", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::create(cp, "samples", H5T_NATIVE_INT64, {}, 64);
+    h5::Series::createStrings(cp, "parameters", kTextWidth);
+    createNeighborListSeries(cp, n);
+}
+
+/// The time-independent particle data (id, species, diameter, mass) of `p`, in `group`.
+void writeStaticParticles(hid_t group, const Particles& p) {
+    h5::writeDataset(group, "id", p.id);
+    h5::writeDataset(group, "species", p.type);
+    std::vector<double> diameter(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+        diameter[i] = 2.0 * p.radius[i];
+    h5::writeDataset(group, "diameter", diameter, {p.size()});
+    h5::writeDataset(group, "mass", p.mass, {p.size()});
+}
+
+/// The columns of the checkpoint table at `cp` ("/checkpoints/"), as far as its version has them.
+std::map<std::string, h5::Series> openCheckpointSeries(hid_t f, const std::string& cp) {
+    std::map<std::string, h5::Series> series;
+    series["step"] = h5::Series::open(f, cp + "step", H5T_NATIVE_INT64);
+    for (const char* name : kCheckpointDoubles)
+        series[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    for (const char* name : {"box", "state", "contact_springs"})
+        series[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    for (const char* name : {"box_reference_step", "contact_first", "contact_count", "contact_ids",
+                             "frames", "samples"})
+        series[name] = h5::Series::open(f, cp + name, H5T_NATIVE_INT64);
+    series["parameters"] = h5::Series::openStrings(f, cp + "parameters");
+    // 1.1: the neighbour list of each checkpoint. A 1.0 file continued by a restart keeps its
+    // version and layout (its checkpoints hold no list; restarts from them build afresh).
+    if (h5::exists(f, cp + "list_build_step")) {
+        series["list_build_step"] = h5::Series::open(f, cp + "list_build_step", H5T_NATIVE_INT64);
+        for (const char* name : {"list_build_box", "list_positions"})
+            series[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    }
+    // 1.2: likewise, a 1.1 file keeps its layout (restarts from its checkpoints build afresh).
+    if (h5::exists(f, cp + "list_sheared_reference_x"))
+        series["list_sheared_reference_x"] =
+            h5::Series::open(f, cp + "list_sheared_reference_x", H5T_NATIVE_DOUBLE);
+    // 1.3: likewise (restarts from a 1.2 file's checkpoints take /parameters@skin).
+    if (h5::exists(f, cp + "list_skin"))
+        series["list_skin"] = h5::Series::open(f, cp + "list_skin", H5T_NATIVE_DOUBLE);
+    return series;
+}
+
 } // namespace
 
 std::string utcNow() {
@@ -48,6 +107,7 @@ RunFileWriter::RunFileWriter(RunFileWriter&& o) noexcept
       frame_series_(std::move(o.frame_series_)),
       observable_series_(std::move(o.observable_series_)),
       checkpoint_series_(std::move(o.checkpoint_series_)),
+      preparation_series_(std::move(o.preparation_series_)),
       event_series_(std::move(o.event_series_)) {}
 
 RunFileWriter::~RunFileWriter() {
@@ -63,12 +123,49 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
                              const RunFileMetadata& meta, const Particles& p,
                              const LeesEdwardsBox& initial_box)
     : path_(path) {
-    if (std::filesystem::exists(path)) throw h5::H5Error(path + ": exists; refusing to overwrite");
+    startFile();
+    const hid_t f = file_.id();
+    writeHeader(f, params, meta);
+    createRunLayout(f, p, initial_box);
+    createEvents(f);
+    openSeries();
+}
+
+RunFileWriter RunFileWriter::forPreparation(const std::string& path, const RunParameters& params,
+                                            const RunFileMetadata& meta,
+                                            const Particles& placement) {
+    RunFileWriter w(path, h5::Handle());
+    w.startFile();
+    const hid_t f = w.file_.id();
+    writeHeader(f, params, meta);
+    {
+        h5::Handle pg = h5::createGroup(f, kPreparationGroup);
+        writeStaticParticles(pg.id(), placement);
+        h5::Handle cp = h5::createGroup(pg.id(), "checkpoints");
+        createCheckpointSeries(cp.id(), placement.size());
+    }
+    createEvents(f);
+    w.openSeries();
+    return w;
+}
+
+void RunFileWriter::beginRun(const Particles& p, const LeesEdwardsBox& initial_box) {
+    if (h5::exists(file_.id(), kParticleGroup))
+        throw h5::H5Error(path_ + ": the run has begun already");
+    closeSeries();
+    createRunLayout(file_.id(), p, initial_box);
+    openSeries();
+}
+
+void RunFileWriter::startFile() {
+    if (std::filesystem::exists(path_))
+        throw h5::H5Error(path_ + ": exists; refusing to overwrite");
     std::error_code ec;
     std::filesystem::remove(workPath(), ec); // a stale private copy of a crashed writer
     file_ = h5::createFile(workPath());
-    n_ = p.size();
-    const hid_t f = file_.id();
+}
+
+void RunFileWriter::writeHeader(hid_t f, const RunParameters& params, const RunFileMetadata& meta) {
     {
         h5::Handle h5md = h5::createGroup(f, "h5md");
         h5::writeAttribute(h5md.id(), "version", std::vector<int>{1, 1});
@@ -93,15 +190,13 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
         h5::writeAttribute(pg.id(), "kernel", meta.kernel);
         h5::writeStringDataset(pg.id(), "scene", meta.scene_text);
     }
+}
+
+void RunFileWriter::createRunLayout(hid_t f, const Particles& p,
+                                    const LeesEdwardsBox& initial_box) {
     h5::Handle all = h5::createGroup(f, kParticleGroup);
-    h5::writeDataset(all.id(), "id", p.id);
-    h5::writeDataset(all.id(), "species", p.type);
-    std::vector<double> diameter(n_);
-    for (std::size_t i = 0; i < n_; ++i)
-        diameter[i] = 2.0 * p.radius[i];
-    h5::writeDataset(all.id(), "diameter", diameter, {n_});
-    h5::writeDataset(all.id(), "mass", p.mass, {n_});
-    const hsize_t n = n_;
+    writeStaticParticles(all.id(), p);
+    const hsize_t n = p.size();
     auto createValue = [&](const std::string& group, const std::vector<hsize_t>& tail,
                            hsize_t chunk, bool own_clock) {
         h5::Handle g = h5::createGroup(f, group);
@@ -148,38 +243,25 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
         cp.id(), "random_state",
         std::string(
             "none: the shear run draws no random numbers (placement used /parameters@seed)"));
-    h5::Series::create(cp.id(), "step", H5T_NATIVE_INT64, {}, 64);
-    for (const char* name : kCheckpointDoubles)
-        h5::Series::create(cp.id(), name, H5T_NATIVE_DOUBLE, {}, 64);
-    h5::Series::create(cp.id(), "box", H5T_NATIVE_DOUBLE, {kBoxColumns}, 64);
-    h5::Series::create(cp.id(), "box_reference_step", H5T_NATIVE_INT64, {}, 64);
-    h5::Series::create(cp.id(), "state", H5T_NATIVE_DOUBLE, {n, kStateColumns}, 1);
-    h5::Series::create(cp.id(), "contact_first", H5T_NATIVE_INT64, {}, 64);
-    h5::Series::create(cp.id(), "contact_count", H5T_NATIVE_INT64, {}, 64);
-    h5::Series::create(cp.id(), "contact_ids", H5T_NATIVE_INT64, {2}, 4096);
-    h5::Series::create(cp.id(), "contact_springs", H5T_NATIVE_DOUBLE, {2}, 4096);
-    h5::Series::create(cp.id(), "frames", H5T_NATIVE_INT64, {}, 64);
-    h5::Series::create(cp.id(), "samples", H5T_NATIVE_INT64, {}, 64);
-    h5::Series::createStrings(cp.id(), "parameters", kTextWidth);
-    createNeighborListSeries(cp.id(), n);
+    createCheckpointSeries(cp.id(), n);
+}
 
+void RunFileWriter::createEvents(hid_t f) {
     h5::Handle ev = h5::createGroup(f, "events");
     h5::Series::create(ev.id(), "step", H5T_NATIVE_INT64, {}, 256);
     h5::Series::create(ev.id(), "time", H5T_NATIVE_DOUBLE, {}, 256);
     h5::Series::createStrings(ev.id(), "wall_clock", 32);
     h5::Series::createStrings(ev.id(), "kind", 32);
     h5::Series::createStrings(ev.id(), "detail", kTextWidth);
-    openSeries();
 }
 
 void RunFileWriter::openSeries() {
     const hid_t f = file_.id();
-    frame_series_.clear();
-    observable_series_.clear();
-    checkpoint_series_.clear();
-    event_series_.clear();
-    n_ = static_cast<std::size_t>(
-        h5::dimensions(h5::openDataset(f, std::string(kParticleGroup) + "/id").id()).at(0));
+    closeSeries();
+    const bool run = h5::exists(f, kParticleGroup);
+    const std::string ids =
+        std::string(run ? kParticleGroup : kPreparationGroup) + "/id"; // a preparation only
+    n_ = static_cast<std::size_t>(h5::dimensions(h5::openDataset(f, ids).id()).at(0));
     auto open = [&](const std::string& group, bool own_clock) {
         TimeSeries t;
         if (own_clock) {
@@ -189,38 +271,19 @@ void RunFileWriter::openSeries() {
         t.value = h5::Series::open(f, group + "/value", H5T_NATIVE_DOUBLE);
         return t;
     };
-    for (const FrameElement& e : kParticleElements)
-        frame_series_[e.name] =
-            open(std::string(kParticleGroup) + "/" + e.name, std::string(e.name) == "position");
-    for (const char* name : kBoxElements)
-        frame_series_[name] = open(std::string(kParticleGroup) + "/" + name, false);
-    for (const std::string& name : observableNames())
-        observable_series_.push_back(open("/observables/" + name, true));
-    const std::string cp = "/checkpoints/";
-    checkpoint_series_["step"] = h5::Series::open(f, cp + "step", H5T_NATIVE_INT64);
-    for (const char* name : kCheckpointDoubles)
-        checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
-    for (const char* name : {"box", "state", "contact_springs"})
-        checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
-    for (const char* name : {"box_reference_step", "contact_first", "contact_count", "contact_ids",
-                             "frames", "samples"})
-        checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_INT64);
-    checkpoint_series_["parameters"] = h5::Series::openStrings(f, cp + "parameters");
-    // 1.1: the neighbour list of each checkpoint. A 1.0 file continued by a restart keeps its
-    // version and layout (its checkpoints hold no list; restarts from them build afresh).
-    if (h5::exists(f, cp + "list_build_step")) {
-        checkpoint_series_["list_build_step"] =
-            h5::Series::open(f, cp + "list_build_step", H5T_NATIVE_INT64);
-        for (const char* name : {"list_build_box", "list_positions"})
-            checkpoint_series_[name] = h5::Series::open(f, cp + name, H5T_NATIVE_DOUBLE);
+    if (run) {
+        for (const FrameElement& e : kParticleElements)
+            frame_series_[e.name] =
+                open(std::string(kParticleGroup) + "/" + e.name, std::string(e.name) == "position");
+        for (const char* name : kBoxElements)
+            frame_series_[name] = open(std::string(kParticleGroup) + "/" + name, false);
+        for (const std::string& name : observableNames())
+            observable_series_.push_back(open("/observables/" + name, true));
+        checkpoint_series_ = openCheckpointSeries(f, "/checkpoints/");
     }
-    // 1.2: likewise, a 1.1 file keeps its layout (restarts from its checkpoints build afresh).
-    if (h5::exists(f, cp + "list_sheared_reference_x"))
-        checkpoint_series_["list_sheared_reference_x"] =
-            h5::Series::open(f, cp + "list_sheared_reference_x", H5T_NATIVE_DOUBLE);
-    // 1.3: likewise (restarts from a 1.2 file's checkpoints take /parameters@skin).
-    if (h5::exists(f, cp + "list_skin"))
-        checkpoint_series_["list_skin"] = h5::Series::open(f, cp + "list_skin", H5T_NATIVE_DOUBLE);
+    if (h5::exists(f, kPreparationGroup))
+        preparation_series_ =
+            openCheckpointSeries(f, std::string(kPreparationGroup) + "/checkpoints/");
     event_series_["step"] = h5::Series::open(f, "/events/step", H5T_NATIVE_INT64);
     event_series_["time"] = h5::Series::open(f, "/events/time", H5T_NATIVE_DOUBLE);
     for (const char* name : kEventStrings)
@@ -297,8 +360,8 @@ void RunFileWriter::appendEvent(std::int64_t step, double time, const std::strin
     event_series_.at("detail").appendString(jsonText(detail));
 }
 
-void RunFileWriter::appendNeighborList(const NeighborListRecord& list) {
-    auto& cs = checkpoint_series_;
+void RunFileWriter::appendNeighborList(std::map<std::string, h5::Series>& cs,
+                                       const NeighborListRecord& list) {
     cs.at("list_build_step").append(&list.step);
     const double list_box[2] = {list.offset, list.strain};
     cs.at("list_build_box").append(list_box);
@@ -319,6 +382,31 @@ void RunFileWriter::appendNeighborList(const NeighborListRecord& list) {
 }
 
 std::int64_t RunFileWriter::appendCheckpoint(const Checkpoint& c) {
+    if (checkpoint_series_.empty())
+        throw h5::H5Error(path_ + ": a checkpoint of the run before the run began (beginRun)");
+    const std::int64_t frames = static_cast<std::int64_t>(frame_series_.at("position").step.rows());
+    const std::int64_t samples = static_cast<std::int64_t>(observable_series_.front().step.rows());
+    const std::int64_t index = appendCheckpointRow(checkpoint_series_, c, frames, samples);
+    appendEvent(
+        c.step, c.time, "checkpoint",
+        Json{{"checkpoint", index}, {"contacts", static_cast<std::int64_t>(c.contacts.size())}});
+    return index;
+}
+
+std::int64_t RunFileWriter::appendPreparationCheckpoint(const Checkpoint& c) {
+    if (preparation_series_.empty())
+        throw h5::H5Error(path_ + ": a preparation checkpoint in a file without /preparation");
+    const std::int64_t index = appendCheckpointRow(preparation_series_, c, 0, 0);
+    appendEvent(0, 0.0, "preparation-checkpoint",
+                Json{{"checkpoint", index},
+                     {"relaxation_step", c.step},
+                     {"contacts", static_cast<std::int64_t>(c.contacts.size())}});
+    return index;
+}
+
+std::int64_t RunFileWriter::appendCheckpointRow(std::map<std::string, h5::Series>& cs,
+                                                const Checkpoint& c, std::int64_t frames,
+                                                std::int64_t samples) {
     const Particles& p = c.particles;
     const LeesEdwardsBox& box = c.box;
     if (p.size() != n_)
@@ -327,7 +415,6 @@ std::int64_t RunFileWriter::appendCheckpoint(const Checkpoint& c) {
     const std::int64_t step = c.step;
     const double time = c.time;
     const double strain = c.strain;
-    auto& cs = checkpoint_series_;
     const std::int64_t index = static_cast<std::int64_t>(cs.at("step").rows());
     cs.at("step").append(&step);
     cs.at("time").append(&time);
@@ -371,8 +458,6 @@ std::int64_t RunFileWriter::appendCheckpoint(const Checkpoint& c) {
     cs.at("contact_springs").appendRows(springs.data(), contacts.size());
     cs.at("contact_first").append(&first);
     cs.at("contact_count").append(&count);
-    const std::int64_t frames = static_cast<std::int64_t>(frame_series_.at("position").step.rows());
-    const std::int64_t samples = static_cast<std::int64_t>(observable_series_.front().step.rows());
     cs.at("frames").append(&frames);
     cs.at("samples").append(&samples);
     cs.at("parameters").appendString(parametersToText(c.parameters));
@@ -380,10 +465,9 @@ std::int64_t RunFileWriter::appendCheckpoint(const Checkpoint& c) {
         if (!c.neighbor_list)
             throw h5::H5Error(path_ + ": a checkpoint without its neighbour list (the file has one "
                                       "for every checkpoint)");
-        appendNeighborList(*c.neighbor_list);
+        appendNeighborList(cs, *c.neighbor_list);
     }
 
-    appendEvent(step, time, "checkpoint", Json{{"checkpoint", index}, {"contacts", count}});
     return index;
 }
 
@@ -391,6 +475,7 @@ void RunFileWriter::closeSeries() {
     frame_series_.clear();
     observable_series_.clear();
     checkpoint_series_.clear();
+    preparation_series_.clear();
     event_series_.clear();
 }
 

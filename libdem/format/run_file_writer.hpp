@@ -27,6 +27,14 @@ public:
     /// (ids, species, diameters, masses) of `particles`, in the box `box`.
     RunFileWriter(const std::string& path, const RunParameters& params, const RunFileMetadata& meta,
                   const Particles& particles, const LeesEdwardsBox& box);
+    /// Starts a run file whose preparation is under way (schema 1.4): the header, parameters and
+    /// events, and /preparation with the static data of the `placement` (its ids are not the run's:
+    /// the prepared disks are renumbered). Frames and checkpoints come after beginRun().
+    static RunFileWriter forPreparation(const std::string& path, const RunParameters& params,
+                                        const RunFileMetadata& meta, const Particles& placement);
+    /// The preparation has ended: adds the run's static data (of the prepared `particles`),
+    /// frames, observables and checkpoints to this file.
+    void beginRun(const Particles& particles, const LeesEdwardsBox& box);
     /// Continues the committed file at `path` (restart): works on a fresh private copy.
     static RunFileWriter append(const std::string& path);
     RunFileWriter(RunFileWriter&&) noexcept;
@@ -43,6 +51,9 @@ public:
     /// Appends a checkpoint (and its event); returns its index. Its frame and sample counts are
     /// the rows appended so far.
     std::int64_t appendCheckpoint(const Checkpoint& checkpoint);
+    /// Appends a relaxation checkpoint to /preparation (`checkpoint.step` is the relaxation
+    /// step; particles in placement ids) and its event; returns its index.
+    std::int64_t appendPreparationCheckpoint(const Checkpoint& checkpoint);
     /// Makes everything appended so far the file at `path` (atomically). With `keep_writing`, later
     /// appends go to a fresh private copy; without, the writer is finished.
     void commit(bool keep_writing = true);
@@ -60,8 +71,15 @@ public:
     std::string workPath() const;
 
 private:
-    void appendNeighborList(const NeighborListRecord& list);
+    using SeriesMap = std::map<std::string, h5::Series>;
+    void appendNeighborList(SeriesMap& table, const NeighborListRecord& list);
+    std::int64_t appendCheckpointRow(SeriesMap& table, const Checkpoint& c, std::int64_t frames,
+                                     std::int64_t samples);
     RunFileWriter(std::string path, h5::Handle file);
+    void startFile();
+    static void writeHeader(hid_t f, const RunParameters& params, const RunFileMetadata& meta);
+    void createRunLayout(hid_t f, const Particles& particles, const LeesEdwardsBox& box);
+    static void createEvents(hid_t f);
     void openSeries();
     void closeSeries();
 
@@ -73,7 +91,8 @@ private:
     std::size_t n_ = 0;
     std::map<std::string, TimeSeries> frame_series_; ///< position owns step/time; the rest share it
     std::vector<TimeSeries> observable_series_;
-    std::map<std::string, h5::Series> checkpoint_series_;
+    SeriesMap checkpoint_series_;
+    SeriesMap preparation_series_; ///< /preparation/checkpoints, while a preparation is recorded
     std::map<std::string, h5::Series> event_series_;
 };
 

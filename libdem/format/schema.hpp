@@ -5,9 +5,11 @@
 namespace dem {
 
 inline constexpr int kSchemaMajor = 1;
-inline constexpr int kSchemaMinor = 3;
+inline constexpr int kSchemaMinor = 4;
 /// The H5MD particle group every frame element lives under.
 inline constexpr const char* kParticleGroup = "/particles/all";
+/// 1.4: the relaxation checkpoints of a preparation that was interrupted or ran long.
+inline constexpr const char* kPreparationGroup = "/preparation";
 
 struct SchemaVersion {
     int major = 0;

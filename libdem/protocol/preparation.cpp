@@ -97,49 +97,89 @@ Particles placeRandomly(int n, double box_length, double diameter_ratio, std::ui
     return p;
 }
 
-PreparedState prepare(const PreparationSettings& s, const ContactParameters& contact,
-                      const std::function<void(std::int64_t, double)>& progress) {
+namespace {
+
+void checkSettings(const PreparationSettings& s) {
     if (!(s.phi > 0.0 && s.phi < 1.0))
-        throw std::invalid_argument("phi = " + std::to_string(s.phi) + " must lie in (0, 1)");
-    if (s.n < 2) throw std::invalid_argument("N = " + std::to_string(s.n) + " must be >= 2");
-    PreparedState out;
-    out.box_length = boxLengthFor(s.n, s.phi, s.diameter_ratio);
+        throw std::invalid_argument("phi = " + std::to_string(s.phi) + ": must lie in (0, 1)");
+    if (s.n < 2) throw std::invalid_argument("N = " + std::to_string(s.n) + ": must be at least 2");
+}
+
+/// The relaxation's engine: the purely repulsive law (attraction off) with the viscous drag.
+std::unique_ptr<Simulation> relaxingSimulation(const PreparationSettings& s,
+                                               const ContactParameters& contact,
+                                               Particles particles, const LeesEdwardsBox& box) {
     ContactParameters repulsive = contact;
     repulsive.attraction = 0.0;
     SimulationSettings settings;
     settings.skin = s.skin;
     settings.drag = s.drag;
-    Simulation sim(placeRandomly(s.n, out.box_length, s.diameter_ratio, s.seed),
-                   LeesEdwardsBox(out.box_length, out.box_length, 0.0, s.dt), repulsive, settings);
-    sim.setup(false);
-    double ke = sim.kineticEnergyPerParticle();
-    std::int64_t step = 0;
+    return std::make_unique<Simulation>(std::move(particles), box, repulsive, settings);
+}
+
+} // namespace
+
+Relaxation::Relaxation(const PreparationSettings& s, const ContactParameters& contact)
+    : settings_(s) {
+    checkSettings(s);
+    box_length_ = boxLengthFor(s.n, s.phi, s.diameter_ratio);
+    sim_ = relaxingSimulation(s, contact, placeRandomly(s.n, box_length_, s.diameter_ratio, s.seed),
+                              LeesEdwardsBox(box_length_, box_length_, 0.0, s.dt));
+    sim_->setup(false);
+    ke_ = sim_->kineticEnergyPerParticle();
+}
+
+Relaxation::Relaxation(const PreparationSettings& s, const ContactParameters& contact,
+                       const Particles& particles, const LeesEdwardsBox& box,
+                       const std::vector<ContactRecord>& springs, const NeighborListRecord* list,
+                       std::int64_t step)
+    : settings_(s), step_(step) {
+    checkSettings(s);
+    box_length_ = boxLengthFor(s.n, s.phi, s.diameter_ratio);
+    if (particles.size() != static_cast<std::size_t>(s.n) || box.lx() != box_length_)
+        throw std::invalid_argument("the relaxation checkpoint is not of this placement (N = " +
+                                    std::to_string(s.n) + ", phi)");
+    sim_ = relaxingSimulation(s, contact, particles, box);
+    if (list) sim_->restoreNeighborList(*list);
+    if (sim_->forceField().needsHistory()) sim_->importHistory(springs);
+    ke_ = sim_->kineticEnergyPerParticle();
+}
+
+bool Relaxation::run(const std::function<bool()>& stop,
+                     const std::function<void(std::int64_t, double)>& progress) {
     // Placement starts at rest, where the kinetic energy is small but the forces are not balanced:
     // the system is relaxed once the kinetic energy is below the threshold *and falling* (or
     // exactly zero: no force acts at all).
-    bool relaxed = false;
-    while (!relaxed && step < s.max_steps) {
-        const double previous = ke;
-        sim.step(false);
-        ++step;
-        ke = sim.kineticEnergyPerParticle();
-        if (!std::isfinite(ke))
+    while (!relaxed_ && step_ < settings_.max_steps) {
+        const double previous = ke_;
+        sim_->step(false);
+        ++step_;
+        ke_ = sim_->kineticEnergyPerParticle();
+        if (!std::isfinite(ke_))
             throw std::runtime_error(
                 "preparation: kinetic energy became non-finite at relaxation step " +
-                std::to_string(step));
-        relaxed = ke < s.ke_threshold && (ke < previous || ke == 0.0);
-        if (progress && step % 1000 == 0) progress(step, ke);
+                std::to_string(step_));
+        relaxed_ = ke_ < settings_.ke_threshold && (ke_ < previous || ke_ == 0.0);
+        if (progress && step_ % 1000 == 0) progress(step_, ke_);
+        if (!relaxed_ && stop && stop()) return false;
     }
-    if (!relaxed) {
+    if (!relaxed_) {
         std::ostringstream m;
-        m << "preparation: kinetic energy per particle " << ke << " still above " << s.ke_threshold
-          << " after relax-max-steps = " << s.max_steps;
+        m << "preparation: kinetic energy per particle " << ke_ << " still above "
+          << settings_.ke_threshold << " after relax-max-steps = " << settings_.max_steps;
         throw std::runtime_error(m.str());
     }
-    out.relaxation_steps = step;
-    out.kinetic_energy_per_particle = ke;
-    out.history = sim.exportHistory();
-    out.particles = sim.particles();
+    return true;
+}
+
+PreparedState Relaxation::finish() const {
+    if (!relaxed_) throw std::logic_error("Relaxation::finish before the system relaxed");
+    PreparedState out;
+    out.box_length = box_length_;
+    out.relaxation_steps = step_;
+    out.kinetic_energy_per_particle = ke_;
+    out.history = sim_->exportHistory();
+    out.particles = sim_->particles();
     Particles& p = out.particles;
     std::fill(p.vx.begin(), p.vx.end(), 0.0);
     std::fill(p.vy.begin(), p.vy.end(), 0.0);
@@ -149,6 +189,13 @@ PreparedState prepare(const PreparationSettings& s, const ContactParameters& con
     std::fill(p.torque.begin(), p.torque.end(), 0.0);
     numberAlongSnake(out, out.box_length);
     return out;
+}
+
+PreparedState prepare(const PreparationSettings& s, const ContactParameters& contact,
+                      const std::function<void(std::int64_t, double)>& progress) {
+    Relaxation relaxation(s, contact);
+    relaxation.run({}, progress);
+    return relaxation.finish();
 }
 
 } // namespace dem

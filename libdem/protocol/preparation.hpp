@@ -5,11 +5,14 @@
 // kinetic energy per particle sum m v^2 / 2N falls below the threshold (paper: 1e-8 kn d0^2).
 #include "libdem/core/lees_edwards_box.hpp"
 #include "libdem/core/model_parameters.hpp"
+#include "libdem/core/neighbor_list_record.hpp"
 #include "libdem/core/particles.hpp"
 #include "libdem/engine/neighbor/neighbor_list.hpp"
+#include "libdem/engine/sim/simulation.hpp"
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace dem {
@@ -39,6 +42,41 @@ double boxLengthFor(int n, double phi, double diameter_ratio);
 
 /// Random, uniform placement (ids 1..N, the first floor(N/2) small), zero velocities.
 Particles placeRandomly(int n, double box_length, double diameter_ratio, std::uint64_t seed);
+
+/// The relaxation of a placement, one step at a time: it can stop at any step, be saved as a
+/// checkpoint (its Simulation's state, springs and list) and be continued from one, ending in the
+/// same prepared state bit for bit as a relaxation that never stopped.
+class Relaxation {
+public:
+    /// A new random placement at rest, its forces set up.
+    Relaxation(const PreparationSettings& s, const ContactParameters& contact);
+    /// Continues a relaxation saved after `step` steps: `particles` (placement ids), `box` (its
+    /// step is `step`), springs and list as checkpointOf() captured them.
+    Relaxation(const PreparationSettings& s, const ContactParameters& contact,
+               const Particles& particles, const LeesEdwardsBox& box,
+               const std::vector<ContactRecord>& springs, const NeighborListRecord* list,
+               std::int64_t step);
+
+    /// Relaxation steps until relaxed (true) or until `stop()` answers true, asked after every
+    /// step (false). Throws std::runtime_error after max_steps in all without relaxing, or on a
+    /// non-finite kinetic energy. `progress(step, ke)` every 1000 steps.
+    bool run(const std::function<bool()>& stop,
+             const std::function<void(std::int64_t, double)>& progress = {});
+    std::int64_t step() const { return step_; }
+    double kineticEnergyPerParticle() const { return ke_; }
+    bool relaxed() const { return relaxed_; }
+    const Simulation& simulation() const { return *sim_; }
+    /// The prepared state (once relaxed): velocities and spins zeroed, disks renumbered.
+    PreparedState finish() const;
+
+private:
+    PreparationSettings settings_;
+    double box_length_ = 0.0;
+    std::unique_ptr<Simulation> sim_;
+    std::int64_t step_ = 0;
+    double ke_ = 0.0;
+    bool relaxed_ = false;
+};
 
 /// Placement followed by relaxation; `progress(step, ke_per_particle)` is called now and then.
 /// The relaxed disks are renumbered 1..N in spatial (boustrophedon cell) order.

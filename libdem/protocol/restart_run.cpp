@@ -1,6 +1,7 @@
 #include "libdem/format/run_file.hpp"
 #include "libdem/protocol/provenance.hpp"
 #include "libdem/protocol/run_protocol.hpp"
+#include "libdem/protocol/run_start.hpp"
 #include "libdem/protocol/shear_loop.hpp"
 #include "libdem/protocol/state_exchange.hpp"
 
@@ -24,6 +25,62 @@ Json jsonValue(const ParameterValue& v) {
     return std::visit([](const auto& x) { return Json(x); }, v);
 }
 
+/// A restart of a file whose preparation has not finished: the relaxation continues from its
+/// last checkpoint (the bits of a relaxation that never stopped), then the run starts as a fresh
+/// one would, in the same file. Only free keys (targets, cadences) may change: the physics of the
+/// preparation is the run's.
+RunReport continuePreparation(const RestartRequest& request, const RunFileMetadata& meta,
+                              const RunHooks& hooks, const RunFileReader& file,
+                              Clock::time_point t0) {
+    RunReport report;
+    const std::size_t count = file.preparationCheckpointCount();
+    if (count == 0)
+        throw std::runtime_error(request.file + ": holds no checkpoint to restart from");
+    if (request.checkpoint && *request.checkpoint + 1 != count)
+        throw std::runtime_error(request.file + ": its preparation continues from its last "
+                                                "checkpoint only (no --from-checkpoint)");
+    if (!request.out.empty() && request.out != request.file)
+        throw std::runtime_error(request.file + ": an unfinished preparation continues in its "
+                                                "own file (no --out)");
+    const Checkpoint cp = file.preparationCheckpoint(count - 1);
+    RunParameters params = cp.parameters;
+    std::vector<Json> changes;
+    for (const auto& [key, value] : request.set) {
+        const ParameterValue old_value = parameterSpec(key).get(params);
+        RunParameters probe = params;
+        setParameter(probe, {key, value});
+        const ParameterValue new_value = parameterSpec(key).get(probe);
+        if (old_value == new_value) continue;
+        if (changeRule(key) != ChangeRule::Free)
+            throw std::runtime_error(key + " = " + formatValue(new_value) + ": must stay " +
+                                     formatValue(old_value) +
+                                     " while the preparation is unfinished (change it at a later "
+                                     "restart)");
+        params = probe;
+        changes.push_back(Json{{"key", key},
+                               {"from", jsonValue(old_value)},
+                               {"to", jsonValue(new_value)},
+                               {"affects_trajectory", false}});
+    }
+    params.threads = request.threads;
+    params.out = request.file;
+    params.validate();
+    Relaxation relaxation(preparationSettingsOf(params), params.contact, cp.particles, cp.box,
+                          cp.contacts, cp.neighbor_list ? &*cp.neighbor_list : nullptr, cp.step);
+    std::optional<RunFileWriter> writer;
+    writer.emplace(RunFileWriter::append(request.file));
+    Json restarted = restartedDetail(meta, count - 1, 0);
+    restarted["phase"] = "preparation";
+    restarted["relaxation_step"] = cp.step;
+    writer->appendEvent(0, 0.0, "restarted", restarted);
+    for (const Json& c : changes)
+        writer->appendEvent(0, 0.0, "parameter-changed", c);
+    if (relaxWithCheckpoints(relaxation, writer, params, meta, hooks, report))
+        shearFromPrepared(relaxation, writer, params, meta, hooks, report);
+    report.wall_seconds = secondsSince(t0);
+    return report;
+}
+
 } // namespace
 
 RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
@@ -34,6 +91,7 @@ RunReport restartRun(const RestartRequest& request, const RunFileMetadata& meta,
     std::size_t index = 0, count = 0;
     {
         RunFileReader file(request.file);
+        if (!file.hasRun()) return continuePreparation(request, meta, hooks, file, t0);
         count = file.checkpointCount();
         if (count == 0)
             throw std::runtime_error(request.file + ": holds no checkpoint to restart from");

@@ -49,15 +49,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_SPEC = os.path.normpath(os.path.join(HERE, "..", "..", "schemas", "run-file.md"))
 
 H5MD_VERSION = [1, 1]
-SCHEMA_VERSION = [1, 3]
+SCHEMA_VERSION = [1, 4]
 LEES_EDWARDS_VERSION = [1, 0]
 
 KINDS = {"group", "dataset", "attribute"}
 TYPES = {"-", "int32", "int64", "float64", "string", "vlstring"}
-PRESENCES = {"always", "prepared"}
+PRESENCES = {"always", "prepared", "preparation-checkpointed"}
 DIMS = "TNKME"  # symbolic dimensions; all but N are extendible
-EXTENDIBLE = {"T", "K", "M", "E"}
-SHAPE_RE = re.compile(r"^\((?:[0-9]+|[TNKME])(?:,(?:[0-9]+|[TNKME]))*\)$")
+EXTENDIBLE = {"T", "K", "M", "E", "P", "Q"}
+SHAPE_RE = re.compile(r"^\((?:[0-9]+|[TNKMEPQ])(?:,(?:[0-9]+|[TNKMEPQ]))*\)$")
 PATH_RE = re.compile(r"^`(/[^`]*)`$")
 COLUMNS = ["path", "kind", "type", "shape", "units", "default", "since", "presence", "description"]
 
@@ -68,7 +68,7 @@ LINKED_ELEMENTS = ["velocity", "force", "omega", "torque", "pressure", "box/edge
                    "box/lees_edwards/shear_velocity"]
 STATE_COLUMNS = ["x", "y", "vx", "vy", "omega", "fx", "fy", "torque"]
 EVENT_KINDS = {"created", "prepared", "shear-started", "snapshot", "checkpoint", "restarted",
-               "parameter-changed", "stopped"}
+               "parameter-changed", "stopped", "preparation-checkpoint"}
 # /parameters attributes that are run facts, not scene keys (not in the parameters text).
 PARAMETER_FACTS = {"threads", "target-steps", "kernel", "prepared-relaxation-steps", "prepared-kinetic-energy"}
 WALL_CLOCK_RE = re.compile(r"^[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}Z$")
@@ -252,7 +252,9 @@ def check_schema(f, spec, report):
     prepared = is_prepared_file(f)
 
     dims = {"N": length_of(f, "/particles/all/id"), "K": length_of(f, "/checkpoints/step"),
-            "M": length_of(f, "/checkpoints/contact_ids"), "E": length_of(f, "/events/step")}
+            "M": length_of(f, "/checkpoints/contact_ids"), "E": length_of(f, "/events/step"),
+            "P": length_of(f, "/preparation/checkpoints/step"),
+            "Q": length_of(f, "/preparation/checkpoints/contact_ids")}
     t_ref = {"particles": "/particles/all/position/step", "observables": "/observables/strain/step"}
     t_len = {a: length_of(f, p) for a, p in t_ref.items()}
     for a, p in t_ref.items():  # fall back to any step dataset of the area
@@ -272,7 +274,9 @@ def check_schema(f, spec, report):
                 report(f"{path}: present although the run started from LAMMPS data (Presence: prepared)")
             continue
         major, minor = (int(x) for x in e["since"].split("."))
-        required = (major == SCHEMA_VERSION[0] and minor <= file_minor) and (e["presence"] == "always" or prepared)
+        required = (major == SCHEMA_VERSION[0] and minor <= file_minor) and (
+            e["presence"] == "always" or (e["presence"] == "prepared" and prepared)
+            or (e["presence"] == "preparation-checkpointed" and "preparation" in f))
         if required:
             report(f"{path}: {e['kind']} in the spec ({e['line']}) but missing from the file")
 

@@ -78,6 +78,13 @@ void printVerification(const std::vector<dem::VerifiedSegment>& segments, int& d
 void printSummary(const dem::RunReport& r, const dem::RunParameters& params, const std::string& out,
                   bool fresh) {
     std::printf("dem-sim %s  out=%s\n", DEM_VERSION, out.c_str());
+    const dem::RunFileReader file(out);
+    if (!file.hasRun()) { // stopped before the preparation finished
+        std::printf("stopped by signal %d in the preparation, at relaxation step %lld; its "
+                    "checkpoint is written, continue with --restart %s\n",
+                    r.signal, static_cast<long long>(r.relaxation_steps), out.c_str());
+        return;
+    }
     if (r.stop == dem::StopReason::AlreadyComplete) {
         std::printf("already complete: %s holds this run at step %lld; nothing to do\n",
                     out.c_str(), static_cast<long long>(r.steps_done));
@@ -103,7 +110,6 @@ void printSummary(const dem::RunReport& r, const dem::RunParameters& params, con
     }
     // What the run measured, read back from its file (libanalysis), over the window of the
     // parameters in force.
-    const dem::RunFileReader file(out);
     const auto window = dem::analysis::windowAverages(file, params.window_start, params.window_end);
     const bool any =
         std::any_of(window.begin(), window.end(), [](const auto& a) { return a.samples > 0; });
@@ -230,7 +236,10 @@ int main(int argc, char** argv) {
                 r = dem::restartRun(req, meta, hooks);
                 // The window of the parameters the run holds now.
                 const dem::RunFileReader file(out);
-                in_force = file.checkpoint(file.checkpointCount() - 1).parameters;
+                in_force = file.hasRun()
+                               ? file.checkpoint(file.checkpointCount() - 1).parameters
+                               : file.preparationCheckpoint(file.preparationCheckpointCount() - 1)
+                                     .parameters;
                 in_force.threads = params.threads;
             } else {
                 r = dem::runProtocol(params, meta, overwrite, hooks);
