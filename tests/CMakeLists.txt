@@ -68,6 +68,9 @@ add_test(NAME layers_and_format_alone
 add_test(NAME threads_and_values
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robustness/check_threads_and_values.py
                  ${PROJECT_BINARY_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/threads-and-values)
+add_test(NAME signals_at_every_phase
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robustness/check_signals.py
+                 ${PROJECT_BINARY_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/signals)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 
@@ -80,7 +83,7 @@ add_test(NAME portable_build_matches_native
 # The script tests drive the built tools as a user does: the system layer.
 set(dem_system_tests lammps_crosscheck cli_checks restart_and_crash_safety reader_mutation_fuzz
     interop_h5py_mdanalysis portable_build_matches_native parameter_table json_outputs
-    layers_and_format_alone threads_and_values)
+    layers_and_format_alone threads_and_values signals_at_every_phase)
 if(TEST schema_conformance)
   list(APPEND dem_system_tests schema_conformance)
 endif()

@@ -8,9 +8,16 @@
 #                      hold its references)
 #   run-schema-1.3.h5: dem2d 0.1.0 with the skin that adapts in large systems, schema 1.3
 #                      (checkpoints hold each list's skin; 32 disks, so every skin is 0.3)
+#   run-schema-1.4.h5: dem2d 0.1.0 with preparation checkpoints, schema 1.4 (a preparation stopped
+#                      by SIGTERM, so /preparation holds its relaxation checkpoint; continued by
+#                      --restart, which finished the preparation and the run in the same file)
 set -euo pipefail
 B=${1:?usage: make-frozen-sample.sh BUILD_DIR}
-out=run-schema-1.3.h5
-"$B/tools/dem-sim" --N 32 --phi 0.8 --attraction 1e-3 --shear-rate 1e-2 --steps 100 --relax-ke 1e-4 \
-  --sample-interval 25 --frame-interval 50 --checkpoint-interval 50 --out "$out" -q
-"$B/tools/dem-sim" --restart "$out" --steps 150 -q
+out=run-schema-1.4.h5
+"$B/tools/dem-sim" --N 64 --phi 0.8 --attraction 1e-3 --shear-rate 1e-2 --steps 100 --relax-ke 1e-11 \
+  --sample-interval 25 --frame-interval 50 --checkpoint-interval 50 --threads 1 --out "$out" -q &
+sleep 0.3
+kill -TERM $!
+wait $! || true
+h5ls "$out/preparation/checkpoints/step" # fails unless the signal fell in the preparation
+"$B/tools/dem-sim" --restart "$out" --steps 150 -q --threads 1

@@ -1,8 +1,11 @@
 // The frozen sample of schema 1.0 (tests/data/run-schema-1.0.h5, made once by
 // tests/data/make-frozen-sample.sh) must be readable by every later dem2d: frames, observables,
 // checkpoints, events and parameters, and its checkpoints must still restart.
+#include "dem_test_support.hpp"
+
 #include "libdem/engine/sim/simulation.hpp"
 #include "libdem/format/run_file.hpp"
+#include "libdem/protocol/preparation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -166,6 +169,51 @@ TEST(IntegrationFrozenSample, ReadsSchema13ListSkinsAndContinues) {
         ASSERT_TRUE(c.neighbor_list.has_value()) << "checkpoint " << k;
         EXPECT_EQ(c.neighbor_list->skin, 0.3) << "checkpoint " << k;
         EXPECT_EQ(c.neighbor_list->skin, c.parameters.skin) << "checkpoint " << k;
+    }
+    EXPECT_LT(continuationError(file, 1, 3, true), 1e-12);
+}
+
+const std::string kSample14 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.4.h5";
+
+// Guards: the 1.4 sample (a preparation stopped by SIGTERM, then continued by --restart) reads,
+// with its relaxation checkpoint in /preparation (the placement's numbering); continuing the
+// relaxation from it reaches the very prepared state the run's first checkpoint stores, and the
+// run's own checkpoints continue as in every older sample.
+TEST(IntegrationFrozenSample, ReadsSchema14PreparationAndContinuesIt) {
+    dem::RunFileReader file(kSample14);
+    EXPECT_EQ(file.version().minor, 4);
+    ASSERT_TRUE(file.hasRun());
+    ASSERT_EQ(file.preparationCheckpointCount(), 1u);
+    ASSERT_EQ(file.checkpointSteps(), (std::vector<std::int64_t>{0, 50, 100, 150}));
+    const dem::Checkpoint relax = file.preparationCheckpoint(0);
+    const dem::Checkpoint first = file.checkpoint(0);
+    ASSERT_TRUE(relax.neighbor_list.has_value());
+    EXPECT_GT(relax.step, 0);
+    EXPECT_EQ(relax.box.shearRate(), 0.0);
+    const auto stored = file.parameters();
+    const auto relaxed_steps = std::get<std::int64_t>(stored.at("prepared-relaxation-steps"));
+    EXPECT_LT(relax.step, relaxed_steps);
+
+    dem::PreparationSettings s;
+    s.n = relax.parameters.n;
+    s.phi = relax.parameters.phi;
+    s.diameter_ratio = relax.parameters.diameter_ratio;
+    s.seed = relax.parameters.seed;
+    s.ke_threshold = relax.parameters.relax_ke;
+    s.drag = relax.parameters.relax_drag;
+    s.max_steps = relax.parameters.relax_max_steps;
+    s.skin = relax.parameters.skin;
+    s.dt = relax.parameters.dt;
+    dem::Relaxation relaxation(s, relax.parameters.contact, relax.particles, relax.box,
+                               relax.contacts, &*relax.neighbor_list, relax.step);
+    ASSERT_TRUE(relaxation.run({}));
+    EXPECT_EQ(relaxation.step(), relaxed_steps);
+    const dem::PreparedState prepared = relaxation.finish();
+    ASSERT_EQ(prepared.particles.size(), first.particles.size());
+    for (std::size_t i = 0; i < prepared.particles.size(); ++i) {
+        ASSERT_EQ(prepared.particles.id[i], first.particles.id[i]);
+        ASSERT_TRUE(demtest::sameBits(prepared.particles.x[i], first.particles.x[i])) << i;
+        ASSERT_TRUE(demtest::sameBits(prepared.particles.y[i], first.particles.y[i])) << i;
     }
     EXPECT_LT(continuationError(file, 1, 3, true), 1e-12);
 }

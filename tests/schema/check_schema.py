@@ -716,6 +716,17 @@ def check_checkpoints(f, spec, report, fresh):
                 attrs[name] = read_attr(f, "/parameters", name)
     spec_order = [p.split("@", 1)[1] for p in spec if p.startswith("/parameters@") and p.split("@", 1)[1] in attrs]
     texts = [t.decode("utf-8") if isinstance(t, bytes) else str(t) for t in cp["parameters"]]
+    # Keys a restart changed before the run began (1.4: a continued preparation), named by their
+    # parameter-changed events before the first checkpoint event.
+    changed_before_run = set()
+    for step, time, wall, kind, text in (events_of(f) or []):
+        if kind == "checkpoint":
+            break
+        if kind == "parameter-changed":
+            try:
+                changed_before_run.add(json.loads(text).get("key"))
+            except ValueError:
+                pass
     for k, text in enumerate(texts):
         try:
             items = parse_parameters_text(text)
@@ -727,6 +738,8 @@ def check_checkpoints(f, spec, report, fresh):
             report(f"{C}/parameters[{k}]: keys {keys}, expected the /parameters scene keys in spec order {spec_order}")
         if k == 0 or fresh:
             for key, value in items:
+                if k == 0 and key in changed_before_run:
+                    continue  # a continued preparation's restart changed it (an event says so)
                 if key in attrs and not parameter_matches(value, attrs[key]):
                     report(f"{C}/parameters[{k}]: {key} = {value}, /parameters@{key} is {attrs[key]!r}")
     if fresh and len(set(texts)) > 1:
@@ -749,7 +762,8 @@ def check_events(f, report, fresh):
                 "restarted": {"checkpoint": int, "step": int, "version": str, "build_type": str, "host": str},
                 "parameter-changed": {"key": str, "from": (int, float, str), "to": (int, float, str),
                                       "affects_trajectory": bool},
-                "stopped": {"reason": str}}
+                "stopped": {"reason": str},
+                "preparation-checkpoint": {"checkpoint": int, "relaxation_step": int, "contacts": int}}
     for k, (step, time, wall, kind, text) in enumerate(ev):
         if not WALL_CLOCK_RE.match(wall):
             report(f"{E}/wall_clock[{k}]: {wall!r} is not YYYY-MM-DDTHH:MM:SSZ")
@@ -788,6 +802,14 @@ def check_events(f, report, fresh):
     frame_steps = read_or_none(f, POSITION + "/step")
     cp_steps = read_or_none(f, "/checkpoints/step")
     cp_count = read_or_none(f, "/checkpoints/contact_count")
+    prep_steps = read_or_none(f, "/preparation/checkpoints/step")
+    prep_events = [(details[k] or {}) for k in range(len(ev)) if kinds[k] == "preparation-checkpoint"]
+    if prep_steps is not None or prep_events:
+        rows = [] if prep_steps is None else [int(x) for x in prep_steps]
+        if [d.get("checkpoint") for d in prep_events] != list(range(len(rows))) or \
+                [d.get("relaxation_step") for d in prep_events] != rows:
+            report(f"{E}: 'preparation-checkpoint' events {prep_events[:5]} do not name the rows of "
+                   f"/preparation/checkpoints (relaxation steps {rows[:5]})")
     for kind, field, rows in (("snapshot", "frame", frame_steps), ("checkpoint", "checkpoint", cp_steps)):
         got = [(details[k] or {}).get(field) for k in range(len(ev)) if kinds[k] == kind]
         got_steps = [steps[k] for k in range(len(ev)) if kinds[k] == kind]
@@ -939,8 +961,12 @@ def main():
         run(check, [export, "prepared.h5", "--format", "lammps-data", "--out", "start.data"], work)
         run(check, [sim, "--from-lammps", "start.data", "--shear-rate", "1e-2", "--steps", "120",
              "--sample-interval", "40", "--frame-interval", "0", "--out", "from-lammps.h5", "-q"], work, user=None)
+        # The frozen 1.4 sample: a preparation stopped by SIGTERM, its relaxation checkpoint in
+        # /preparation, then finished by --restart (tests/data/make-frozen-sample.sh).
+        sample = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "run-schema-1.4.h5")
         targets = [("prepared.h5", os.path.join(work, "prepared.h5"), SCENE, CHECK_USER, True, True),
-                   ("from-lammps.h5", os.path.join(work, "from-lammps.h5"), "", "unknown", True, True)]
+                   ("from-lammps.h5", os.path.join(work, "from-lammps.h5"), "", "unknown", True, True),
+                   ("run-schema-1.4.h5 (preparation checkpointed)", sample, None, None, False, False)]
         print(f"run files in {work}")
 
     for label, path, scene_text, author, fresh, reader in targets:
