@@ -7,7 +7,8 @@ each build, in the same folder (paths are stored), and compares the run files wi
 dataset and attribute, except the events' wall-clock times (they differ between any two runs) and
 their JSON details, which are compared as JSON values (key order and numbers' values, not the
 spacing). The --verify and dem-log --json outputs are compared too. Exit status 0 when everything
-is identical.
+is identical. Every scene names its thread count (/parameters@threads records it, and the default
+became the CPUs of the affinity mask on 2026-12-22).
 
 Usage: compare-builds.py OLD_BUILD NEW_BUILD [--workdir DIR] [--quick]
   OLD_BUILD, NEW_BUILD: build folders holding tools/dem-sim (e.g. a worktree of the previous
@@ -21,11 +22,11 @@ import sys
 
 SCENES = {
     "dry": "--N 512 --phi 0.80 --shear-rate 1e-3 --steps 3000 --sample-interval 100 "
-    "--frame-interval 1000 --checkpoint-interval 1000",
+    "--frame-interval 1000 --checkpoint-interval 1000 --threads 1",
     "cohesive-2threads": "--N 512 --phi 0.78 --attraction 1e-3 --shear-rate 5e-3 --steps 3000 "
     "--sample-interval 250 --frame-interval 1500 --threads 2 --seed 7",
     "frictionless": "--N 400 --phi 0.82 --mu 0 --attraction 1e-4 --shear-rate 1e-3 --steps 2000 "
-    "--sample-interval 200",
+    "--sample-interval 200 --threads 1",
     "large-adaptive-skin": "--N 32768 --phi 0.80 --relax-ke 1e-5 --shear-rate 1e-3 --steps 400 "
     "--sample-interval 200 --threads 2",
 }
@@ -57,14 +58,15 @@ def produce(build, workdir, quick):
     run([sim, "-q", "--restart", part, "--steps", "3000"])
     files.append(part)
     branch = os.path.join(workdir, "branch.h5")
-    run([sim, "-q", "--restart", part, "--from-checkpoint", "1", "--out", branch, "--change",
+    run([sim, "-q", "--restart", part, "--from-checkpoint", "1", "--out", branch, "--threads", "1",
+         "--change",
          "--shear-rate", "2e-3", "--steps", "2500"])
     files.append(branch)
     data = os.path.join(workdir, "dry-last.data")
     run([export, os.path.join(workdir, "dry.h5"), "--format", "lammps-data", "--out", data])
     lammps = os.path.join(workdir, "from-lammps.h5")
     run([sim, "-q", "--from-lammps", data, "--out", lammps, "--shear-rate", "1e-3", "--steps",
-         "1000", "--sample-interval", "100"])
+         "1000", "--sample-interval", "100", "--threads", "1"])
     files.append(lammps)
     texts = {}
     for f in files:

@@ -125,7 +125,7 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     : path_(path) {
     startFile();
     const hid_t f = file_.id();
-    writeHeader(f, params, meta);
+    writeHeader(f, params, meta, kRunMinor);
     createRunLayout(f, p, initial_box);
     createEvents(f);
     openSeries();
@@ -137,7 +137,7 @@ RunFileWriter RunFileWriter::forPreparation(const std::string& path, const RunPa
     RunFileWriter w(path, h5::Handle());
     w.startFile();
     const hid_t f = w.file_.id();
-    writeHeader(f, params, meta);
+    writeHeader(f, params, meta, kPreparationMinor);
     {
         h5::Handle pg = h5::createGroup(f, kPreparationGroup);
         writeStaticParticles(pg.id(), placement);
@@ -165,7 +165,8 @@ void RunFileWriter::startFile() {
     file_ = h5::createFile(workPath());
 }
 
-void RunFileWriter::writeHeader(hid_t f, const RunParameters& params, const RunFileMetadata& meta) {
+void RunFileWriter::writeHeader(hid_t f, const RunParameters& params, const RunFileMetadata& meta,
+                                int minor) {
     {
         h5::Handle h5md = h5::createGroup(f, "h5md");
         h5::writeAttribute(h5md.id(), "version", std::vector<int>{1, 1});
@@ -176,7 +177,7 @@ void RunFileWriter::writeHeader(hid_t f, const RunParameters& params, const RunF
         h5::writeAttribute(creator.id(), "name", std::string("dem2d"));
         h5::writeAttribute(creator.id(), "version", meta.creator_version);
         h5::Handle dem2d = h5::createGroup(h5md.id(), "modules/dem2d");
-        h5::writeAttribute(dem2d.id(), "version", std::vector<int>{kSchemaMajor, kSchemaMinor});
+        h5::writeAttribute(dem2d.id(), "version", std::vector<int>{kSchemaMajor, minor});
         h5::writeAttribute(dem2d.id(), "build_type", meta.build_type);
         h5::Handle le = h5::createGroup(h5md.id(), "modules/lees_edwards");
         h5::writeAttribute(le.id(), "version", std::vector<int>{1, 0});

@@ -77,7 +77,8 @@ private:
                                      std::int64_t samples);
     RunFileWriter(std::string path, h5::Handle file);
     void startFile();
-    static void writeHeader(hid_t f, const RunParameters& params, const RunFileMetadata& meta);
+    static void writeHeader(hid_t f, const RunParameters& params, const RunFileMetadata& meta,
+                            int minor);
     void createRunLayout(hid_t f, const Particles& particles, const LeesEdwardsBox& box);
     static void createEvents(hid_t f);
     void openSeries();

@@ -327,7 +327,10 @@ def check_schema(f, spec, report):
                     report(f"{path}: fixed dimension {k} has maxshape {maxshape[k]}, expected {got}")
 
     # (d) versions
-    for obj, want in (("/h5md", H5MD_VERSION), ("/h5md/modules/dem2d", SCHEMA_VERSION)):
+    # A file declares the earliest minor that describes it: 1.3 unless its preparation was
+    # checkpointed (1.4's /preparation).
+    declared = SCHEMA_VERSION if "preparation" in f else [SCHEMA_VERSION[0], 3]
+    for obj, want in (("/h5md", H5MD_VERSION), ("/h5md/modules/dem2d", declared)):
         v = read_attr(f, obj, "version")
         if v is None or list(np.asarray(v).ravel()) != want:
             report(f"{obj}@version is {None if v is None else list(np.asarray(v).ravel())}, expected {want}")
