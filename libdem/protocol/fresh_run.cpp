@@ -6,6 +6,7 @@
 #include "libdem/protocol/run_start.hpp"
 #include "libdem/protocol/shear_loop.hpp"
 #include "libdem/protocol/state_exchange.hpp"
+#include "libdem/protocol/wall_clock.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -13,15 +14,6 @@
 #include <stdexcept>
 
 namespace dem {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-} // namespace
 
 RunReport runProtocol(RunParameters params, const RunFileMetadata& meta, bool overwrite,
                       const RunHooks& hooks) {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 namespace dem {
+
 namespace {
 
 /// Uniform double in [0, 1) from the top 53 bits: the same numbers on every platform.

@@ -4,6 +4,7 @@
 #include "libdem/protocol/run_start.hpp"
 #include "libdem/protocol/shear_loop.hpp"
 #include "libdem/protocol/state_exchange.hpp"
+#include "libdem/protocol/wall_clock.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,13 +13,8 @@
 #include <stdexcept>
 
 namespace dem {
+
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// A parameter's value as JSON: a number stays a number.
 Json jsonValue(const ParameterValue& v) {

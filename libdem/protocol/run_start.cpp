@@ -4,19 +4,11 @@
 #include "libdem/protocol/provenance.hpp"
 #include "libdem/protocol/shear_loop.hpp"
 #include "libdem/protocol/state_exchange.hpp"
+#include "libdem/protocol/wall_clock.hpp"
 
 #include <chrono>
 
 namespace dem {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-} // namespace
 
 PreparationSettings preparationSettingsOf(const RunParameters& params) {
     PreparationSettings prep;

@@ -1,6 +1,7 @@
 #include "libdem/protocol/shear_loop.hpp"
 
 #include "libdem/engine/contact/contact_time.hpp"
+#include "libdem/protocol/wall_clock.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,15 +10,6 @@
 #include <string>
 
 namespace dem {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-} // namespace
 
 void ShearLoop::run(std::int64_t target) {
     const auto start = Clock::now();

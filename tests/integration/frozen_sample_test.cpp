@@ -6,6 +6,7 @@
 #include "libdem/engine/sim/simulation.hpp"
 #include "libdem/format/run_file.hpp"
 #include "libdem/protocol/preparation.hpp"
+#include "libdem/protocol/run_start.hpp"
 
 #include <gtest/gtest.h>
 
@@ -194,16 +195,7 @@ TEST(IntegrationFrozenSample, ReadsSchema14PreparationAndContinuesIt) {
     const auto relaxed_steps = std::get<std::int64_t>(stored.at("prepared-relaxation-steps"));
     EXPECT_LT(relax.step, relaxed_steps);
 
-    dem::PreparationSettings s;
-    s.n = relax.parameters.n;
-    s.phi = relax.parameters.phi;
-    s.diameter_ratio = relax.parameters.diameter_ratio;
-    s.seed = relax.parameters.seed;
-    s.ke_threshold = relax.parameters.relax_ke;
-    s.drag = relax.parameters.relax_drag;
-    s.max_steps = relax.parameters.relax_max_steps;
-    s.skin = relax.parameters.skin;
-    s.dt = relax.parameters.dt;
+    const dem::PreparationSettings s = dem::preparationSettingsOf(relax.parameters);
     dem::Relaxation relaxation(s, relax.parameters.contact, relax.particles, relax.box,
                                relax.contacts, &*relax.neighbor_list, relax.step);
     ASSERT_TRUE(relaxation.run({}));
