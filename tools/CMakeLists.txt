@@ -6,6 +6,8 @@ target_link_libraries(dem_tool PUBLIC dem_core Boost::program_options)
 # File tools: the format and the analysis alone.
 add_executable(dem-export dem-export/main.cpp)
 target_link_libraries(dem-export PRIVATE dem_tool dem_analysis)
+add_executable(dem-stats dem-stats/main.cpp)
+target_link_libraries(dem-stats PRIVATE dem_tool dem_analysis)
 add_executable(dem-log dem-log/main.cpp)
 target_link_libraries(dem-log PRIVATE dem_tool dem_format)
 

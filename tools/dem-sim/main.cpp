@@ -3,7 +3,7 @@
 #include "common/tool.hpp"
 #include "progress.hpp"
 
-#include "libanalysis/stats/window_average.hpp"
+#include "libanalysis/stats/window_statistics.hpp"
 #include "libdem/engine/parallel/team.hpp"
 #include "libdem/format/run_file_reader.hpp"
 #include "libdem/protocol/run_protocol.hpp"
@@ -110,18 +110,19 @@ void printSummary(const dem::RunReport& r, const dem::RunParameters& params, con
     }
     // What the run measured, read back from its file (libanalysis), over the window of the
     // parameters in force.
-    const auto window = dem::analysis::windowAverages(file, params.window_start, params.window_end);
-    const bool any =
-        std::any_of(window.begin(), window.end(), [](const auto& a) { return a.samples > 0; });
-    if (!any) {
+    const auto w = dem::analysis::windowStatistics(file, params.window_start, params.window_end);
+    if (w.samples == 0) {
         std::printf("no samples in the window %.3g <= strain <= %.3g (set "
                     "--window-start/--window-end)\n",
                     params.window_start, params.window_end);
     } else {
-        std::printf("window %.3g <= strain <= %.3g averages:\n", params.window_start,
-                    params.window_end);
-        for (const dem::analysis::WindowAverage& a : window)
-            std::printf("  %-28s %14.6e  (%zu samples)\n", a.name.c_str(), a.mean, a.samples);
+        std::printf("window %.3g <= strain <= %.3g: %zu samples; mean +- standard error "
+                    "(blocking; independent blocks):\n",
+                    params.window_start, params.window_end, w.samples);
+        for (const dem::analysis::ObservableStatistic& o : w.observables)
+            std::printf("  %-28s %14.6e +- %.2e  (%zu blocks%s)\n", o.name.c_str(),
+                        o.estimate.mean, o.estimate.error, o.estimate.blocks,
+                        o.estimate.plateau ? "" : ", no plateau: a lower bound");
     }
 }
 

@@ -1,0 +1,137 @@
+// dem-stats: the window statistics of one or more run files, with standard errors by blocking.
+#include "common/tool.hpp"
+
+#include "libanalysis/stats/window_statistics.hpp"
+#include "libdem/format/json_text.hpp"
+#include "libdem/format/run_file_reader.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+/// "A:B" in strain.
+std::pair<double, double> parseWindow(const std::string& text) {
+    const auto colon = text.find(':');
+    std::size_t used_a = 0, used_b = 0;
+    double a = 0.0, b = 0.0;
+    try {
+        if (colon == std::string::npos) throw std::invalid_argument("no colon");
+        a = std::stod(text.substr(0, colon), &used_a);
+        b = std::stod(text.substr(colon + 1), &used_b);
+    } catch (const std::exception&) {
+        used_a = 0;
+    }
+    if (colon == std::string::npos || used_a != colon || used_b != text.size() - colon - 1 ||
+        !(b >= a))
+        throw dem::tool::UsageError("window = " + text +
+                                    ": must be START:END in strain, START <= END");
+    return {a, b};
+}
+
+/// A stored parameter as a number (NaN where the file lacks it).
+double number(const std::map<std::string, dem::ParameterValue>& p, const std::string& key) {
+    const auto it = p.find(key);
+    if (it == p.end()) return std::numeric_limits<double>::quiet_NaN();
+    if (const auto* d = std::get_if<double>(&it->second)) return *d;
+    if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// A JSON number, or null for NaN (JSON has no NaN).
+dem::Json value(double v) {
+    return std::isfinite(v) ? dem::Json(v) : dem::Json(nullptr);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    dem::tool::Tool t{
+        "dem-stats", "dem-stats RUN.h5 [RUN.h5 ...] [--window A:B] [--csv]",
+        "The mean of every observable over a strain window, with its standard error by blocking "
+        "(Flyvbjerg-Petersen) and the number of independent blocks, one record per run file."};
+    std::vector<std::string> files;
+    std::string window;
+    bool csv = false;
+    t.options.add_options()("files", po::value(&files)->multitoken(),
+                            "run files written by dem-sim")(
+        "window", po::value(&window),
+        "strain window START:END (default: each run's window-start:window-end)")(
+        "csv", po::bool_switch(&csv), "one CSV row per file instead of JSON");
+    t.positional.add("files", -1);
+    return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
+        if (files.empty()) throw dem::tool::UsageError("no run file given");
+        std::optional<std::pair<double, double>> asked;
+        if (!window.empty()) asked = parseWindow(window);
+        dem::Json records = dem::Json::array();
+        std::vector<dem::analysis::WindowStatistics> all;
+        std::vector<std::map<std::string, dem::ParameterValue>> parameters;
+        for (const std::string& path : files) {
+            if (path.size() > 8 && path.compare(path.size() - 8, 8, ".partial") == 0)
+                throw std::runtime_error(path + ": is a writer's working copy, not a committed "
+                                                "run file (read the file without .partial)");
+            const dem::RunFileReader file(path);
+            if (!file.hasRun())
+                throw std::runtime_error(path + ": holds an unfinished preparation and no samples");
+            const auto p = file.parameters();
+            const double from = asked ? asked->first : number(p, "window-start");
+            const double to = asked ? asked->second : number(p, "window-end");
+            const auto w = dem::analysis::windowStatistics(file, from, to);
+            if (w.samples == 0) {
+                char m[256];
+                std::snprintf(m, sizeof m,
+                              ": no sample in the window %g <= strain <= %g (its samples span "
+                              "strain %g to %g)",
+                              from, to, w.run_first, w.run_last);
+                throw std::runtime_error(path + m);
+            }
+            all.push_back(w);
+            parameters.push_back(p);
+        }
+        if (csv) {
+            std::cout << "file,N,phi,attraction,shear_rate,window_start,window_end,samples";
+            for (const auto& o : all.front().observables)
+                std::cout << ',' << o.name << ',' << o.name << "_error," << o.name << "_blocks";
+            std::cout << '\n';
+            std::cout.precision(std::numeric_limits<double>::max_digits10);
+            for (std::size_t k = 0; k < all.size(); ++k) {
+                const auto& p = parameters[k];
+                std::cout << files[k] << ',' << number(p, "N") << ',' << number(p, "phi") << ','
+                          << number(p, "attraction") << ',' << number(p, "shear-rate") << ','
+                          << all[k].from << ',' << all[k].to << ',' << all[k].samples;
+                for (const auto& o : all[k].observables)
+                    std::cout << ',' << o.estimate.mean << ',' << o.estimate.error << ','
+                              << o.estimate.blocks;
+                std::cout << '\n';
+            }
+            return 0;
+        }
+        for (std::size_t k = 0; k < all.size(); ++k) {
+            const auto& w = all[k];
+            const auto& p = parameters[k];
+            dem::Json obs = dem::Json::object();
+            for (const auto& o : w.observables)
+                obs[o.name] = {
+                    {"mean", value(o.estimate.mean)},      {"error", value(o.estimate.error)},
+                    {"samples", o.estimate.samples},       {"blocks", o.estimate.blocks},
+                    {"block_size", o.estimate.block_size}, {"plateau", o.estimate.plateau}};
+            records.push_back({{"file", files[k]},
+                               {"N", static_cast<std::int64_t>(number(p, "N"))},
+                               {"phi", value(number(p, "phi"))},
+                               {"attraction", value(number(p, "attraction"))},
+                               {"shear_rate", value(number(p, "shear-rate"))},
+                               {"window", {w.from, w.to}},
+                               {"samples", w.samples},
+                               {"sampled_strain", {w.first, w.last}},
+                               {"observables", obs}});
+        }
+        std::cout << records.dump(2, ' ', false, dem::Json::error_handler_t::replace) << "\n";
+        return 0;
+    });
+}
