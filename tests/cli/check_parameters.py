@@ -26,7 +26,7 @@ ALLOWED = {
     ("strain", "libdem/format/layout.hpp"): "the checkpoint dataset /checkpoints/strain",
     ("strain", "libdem/format/run_file_writer.cpp"): "the checkpoint dataset /checkpoints/strain",
     ("strain", "libdem/format/run_file_reader.cpp"): "the checkpoint dataset /checkpoints/strain",
-    ("strain", "libanalysis/stats/window_average.cpp"): "the observable 'strain'",
+    ("strain", "libanalysis/stats/window_statistics.cpp"): "the observable 'strain'",
     ("threads", "libdem/format/run_file_writer.cpp"): "the schema's attribute /parameters@threads",
     ("out", "tools/dem-sim/main.cpp"): "whether --out was given (a branch goes to a new file)",
     ("out", "tools/dem-export/main.cpp"): "dem-export's own --out option",

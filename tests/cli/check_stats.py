@@ -100,8 +100,12 @@ def main():
     rows = list(csv.DictReader(io.StringIO(r.stdout)))
     check(r.returncode == 0 and len(rows) == 2 and rows[0]["window_start"] == "0.29999999999999999"
           and {"shear_stress", "shear_stress_error", "shear_stress_blocks", "N", "phi",
-               "attraction", "shear_rate", "samples"} <= set(rows[0]),
+               "attraction", "shear-rate", "samples"} <= set(rows[0])
+          and rows[1]["attraction"] == "0.001" and rows[0]["N"] == "256",
           "--csv: one row per file with the documented columns, --window applied")
+    check(records[1]["parameters"]["attraction"] == 1e-3 and records[0]["parameters"]["N"] == 256
+          and records[0]["parameters"]["shear-rate"] == 5e-3,
+          "each record carries the run's parameters, by key")
 
     # Bad input.
     r = run([stats, "a.h5", "--window", "5:6"])

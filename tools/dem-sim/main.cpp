@@ -120,8 +120,8 @@ void printSummary(const dem::RunReport& r, const dem::RunParameters& params, con
                     "(blocking; independent blocks):\n",
                     params.window_start, params.window_end, w.samples);
         for (const dem::analysis::ObservableStatistic& o : w.observables)
-            std::printf("  %-28s %14.6e +- %.2e  (%zu blocks%s)\n", o.name.c_str(),
-                        o.estimate.mean, o.estimate.error, o.estimate.blocks,
+            std::printf("  %-28s %14.6e +- %.2e  (%zu blocks%s)\n", o.name.c_str(), o.estimate.mean,
+                        o.estimate.error, o.estimate.blocks,
                         o.estimate.plateau ? "" : ", no plateau: a lower bound");
     }
 }

@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace {
@@ -33,15 +34,6 @@ std::pair<double, double> parseWindow(const std::string& text) {
         throw dem::tool::UsageError("window = " + text +
                                     ": must be START:END in strain, START <= END");
     return {a, b};
-}
-
-/// A stored parameter as a number (NaN where the file lacks it).
-double number(const std::map<std::string, dem::ParameterValue>& p, const std::string& key) {
-    const auto it = p.find(key);
-    if (it == p.end()) return std::numeric_limits<double>::quiet_NaN();
-    if (const auto* d = std::get_if<double>(&it->second)) return *d;
-    if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
-    return std::numeric_limits<double>::quiet_NaN();
 }
 
 /// A JSON number, or null for NaN (JSON has no NaN).
@@ -71,7 +63,7 @@ int main(int argc, char** argv) {
         if (!window.empty()) asked = parseWindow(window);
         dem::Json records = dem::Json::array();
         std::vector<dem::analysis::WindowStatistics> all;
-        std::vector<std::map<std::string, dem::ParameterValue>> parameters;
+        std::vector<dem::RunParameters> parameters;
         for (const std::string& path : files) {
             if (path.size() > 8 && path.compare(path.size() - 8, 8, ".partial") == 0)
                 throw std::runtime_error(path + ": is a writer's working copy, not a committed "
@@ -79,9 +71,10 @@ int main(int argc, char** argv) {
             const dem::RunFileReader file(path);
             if (!file.hasRun())
                 throw std::runtime_error(path + ": holds an unfinished preparation and no samples");
-            const auto p = file.parameters();
-            const double from = asked ? asked->first : number(p, "window-start");
-            const double to = asked ? asked->second : number(p, "window-end");
+            // The parameters in force at the run's end (a restart may have moved the window).
+            const dem::RunParameters p = file.checkpoint(file.checkpointCount() - 1).parameters;
+            const double from = asked ? asked->first : p.window_start;
+            const double to = asked ? asked->second : p.window_end;
             const auto w = dem::analysis::windowStatistics(file, from, to);
             if (w.samples == 0) {
                 char m[256];
@@ -95,16 +88,18 @@ int main(int argc, char** argv) {
             parameters.push_back(p);
         }
         if (csv) {
-            std::cout << "file,N,phi,attraction,shear_rate,window_start,window_end,samples";
+            std::cout << "file,window_start,window_end,samples";
+            for (const dem::NamedParameter& key : dem::physicsParameters(parameters.front()))
+                std::cout << ',' << key.name;
             for (const auto& o : all.front().observables)
                 std::cout << ',' << o.name << ',' << o.name << "_error," << o.name << "_blocks";
             std::cout << '\n';
             std::cout.precision(std::numeric_limits<double>::max_digits10);
             for (std::size_t k = 0; k < all.size(); ++k) {
-                const auto& p = parameters[k];
-                std::cout << files[k] << ',' << number(p, "N") << ',' << number(p, "phi") << ','
-                          << number(p, "attraction") << ',' << number(p, "shear-rate") << ','
-                          << all[k].from << ',' << all[k].to << ',' << all[k].samples;
+                std::cout << files[k] << ',' << all[k].from << ',' << all[k].to << ','
+                          << all[k].samples;
+                for (const dem::NamedParameter& key : dem::physicsParameters(parameters[k]))
+                    std::visit([](const auto& v) { std::cout << ',' << v; }, key.value);
                 for (const auto& o : all[k].observables)
                     std::cout << ',' << o.estimate.mean << ',' << o.estimate.error << ','
                               << o.estimate.blocks;
@@ -114,21 +109,20 @@ int main(int argc, char** argv) {
         }
         for (std::size_t k = 0; k < all.size(); ++k) {
             const auto& w = all[k];
-            const auto& p = parameters[k];
             dem::Json obs = dem::Json::object();
             for (const auto& o : w.observables)
                 obs[o.name] = {
                     {"mean", value(o.estimate.mean)},      {"error", value(o.estimate.error)},
                     {"samples", o.estimate.samples},       {"blocks", o.estimate.blocks},
                     {"block_size", o.estimate.block_size}, {"plateau", o.estimate.plateau}};
+            dem::Json keys = dem::Json::object();
+            for (const dem::NamedParameter& key : dem::physicsParameters(parameters[k]))
+                std::visit([&](const auto& v) { keys[key.name] = v; }, key.value);
             records.push_back({{"file", files[k]},
-                               {"N", static_cast<std::int64_t>(number(p, "N"))},
-                               {"phi", value(number(p, "phi"))},
-                               {"attraction", value(number(p, "attraction"))},
-                               {"shear_rate", value(number(p, "shear-rate"))},
                                {"window", {w.from, w.to}},
                                {"samples", w.samples},
                                {"sampled_strain", {w.first, w.last}},
+                               {"parameters", keys},
                                {"observables", obs}});
         }
         std::cout << records.dump(2, ' ', false, dem::Json::error_handler_t::replace) << "\n";
