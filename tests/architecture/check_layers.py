@@ -30,6 +30,7 @@ LAYERS = {
     "tools/dem-export": [CORE, FORMAT, ANALYSIS],
     "tools/dem-log": [CORE, FORMAT],
     "tools/dem-stats": [CORE, FORMAT, ANALYSIS],
+    "tools/dem-dist": [CORE, FORMAT, ANALYSIS],
     "tools/common": [CORE],
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"((?:libdem|libanalysis)/[^"]+)"', re.M)
@@ -112,7 +113,7 @@ def main():
     check(compiled and not engine, f"it compiles no engine, protocol or dem-sim source ({engine[:3]})")
     flags = [c["file"] for c in commands if "-march=native" in c["command"] or "openmp" in c["command"]]
     check(not flags, f"nothing in it is compiled with -march=native or OpenMP ({flags[:3]})")
-    for tool in ("dem-export", "dem-log", "dem-stats"):
+    for tool in ("dem-export", "dem-log", "dem-stats", "dem-dist"):
         exe = os.path.join(alone, "tools", tool)
         ldd = run(["ldd", exe])
         check(os.path.exists(exe) and "gomp" not in ldd.stdout, f"its {tool} links no OpenMP runtime")

@@ -1,5 +1,6 @@
 #include "tool.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -45,6 +46,28 @@ int run(Tool& tool, int argc, char** argv, const std::function<int(po::variables
         printError(tool.name, e.what());
         return 1;
     }
+}
+
+std::pair<double, double> parseStrainWindow(const std::string& text) {
+    const auto colon = text.find(':');
+    std::size_t used_a = 0, used_b = 0;
+    double a = 0.0, b = 0.0;
+    try {
+        if (colon != std::string::npos) {
+            a = std::stod(text.substr(0, colon), &used_a);
+            b = std::stod(text.substr(colon + 1), &used_b);
+        }
+    } catch (const std::exception&) {
+        used_a = 0;
+    }
+    if (colon == std::string::npos || used_a != colon || used_b != text.size() - colon - 1 ||
+        !(b >= a))
+        throw UsageError("window = " + text + ": must be START:END in strain, START <= END");
+    return {a, b};
+}
+
+nlohmann::ordered_json jsonNumber(double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
 std::ofstream createOutput(const std::string& path) {

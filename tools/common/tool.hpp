@@ -7,6 +7,7 @@
 // of its own (dem-sim: 4 when --verify finds a difference, 128 + N after signal N).
 // Every error is one line on standard error: "<tool>: error: <what>", naming the culprit.
 #include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <functional>
@@ -43,6 +44,10 @@ int run(Tool& tool, int argc, char** argv, const std::function<int(po::variables
 std::string oneLine(const std::string& message);
 /// Prints "<tool>: error: <message>" as one line on standard error.
 void printError(const std::string& tool, const std::string& message);
+/// `START:END` in strain (--window of the analysis tools); UsageError unless START <= END.
+std::pair<double, double> parseStrainWindow(const std::string& text);
+/// A number for JSON output, or null for NaN (JSON has no NaN).
+nlohmann::ordered_json jsonNumber(double v);
 /// A new output file at `path`; an existing file is never replaced (throws naming it).
 std::ofstream createOutput(const std::string& path);
 

@@ -18,28 +18,6 @@
 namespace {
 
 /// "A:B" in strain.
-std::pair<double, double> parseWindow(const std::string& text) {
-    const auto colon = text.find(':');
-    std::size_t used_a = 0, used_b = 0;
-    double a = 0.0, b = 0.0;
-    try {
-        if (colon == std::string::npos) throw std::invalid_argument("no colon");
-        a = std::stod(text.substr(0, colon), &used_a);
-        b = std::stod(text.substr(colon + 1), &used_b);
-    } catch (const std::exception&) {
-        used_a = 0;
-    }
-    if (colon == std::string::npos || used_a != colon || used_b != text.size() - colon - 1 ||
-        !(b >= a))
-        throw dem::tool::UsageError("window = " + text +
-                                    ": must be START:END in strain, START <= END");
-    return {a, b};
-}
-
-/// A JSON number, or null for NaN (JSON has no NaN).
-dem::Json value(double v) {
-    return std::isfinite(v) ? dem::Json(v) : dem::Json(nullptr);
-}
 
 } // namespace
 
@@ -60,7 +38,7 @@ int main(int argc, char** argv) {
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
         if (files.empty()) throw dem::tool::UsageError("no run file given");
         std::optional<std::pair<double, double>> asked;
-        if (!window.empty()) asked = parseWindow(window);
+        if (!window.empty()) asked = dem::tool::parseStrainWindow(window);
         dem::Json records = dem::Json::array();
         std::vector<dem::analysis::WindowStatistics> all;
         std::vector<dem::RunParameters> parameters;
@@ -111,10 +89,12 @@ int main(int argc, char** argv) {
             const auto& w = all[k];
             dem::Json obs = dem::Json::object();
             for (const auto& o : w.observables)
-                obs[o.name] = {
-                    {"mean", value(o.estimate.mean)},      {"error", value(o.estimate.error)},
-                    {"samples", o.estimate.samples},       {"blocks", o.estimate.blocks},
-                    {"block_size", o.estimate.block_size}, {"plateau", o.estimate.plateau}};
+                obs[o.name] = {{"mean", dem::tool::jsonNumber(o.estimate.mean)},
+                               {"error", dem::tool::jsonNumber(o.estimate.error)},
+                               {"samples", o.estimate.samples},
+                               {"blocks", o.estimate.blocks},
+                               {"block_size", o.estimate.block_size},
+                               {"plateau", o.estimate.plateau}};
             dem::Json keys = dem::Json::object();
             for (const dem::NamedParameter& key : dem::physicsParameters(parameters[k]))
                 std::visit([&](const auto& v) { keys[key.name] = v; }, key.value);

@@ -1,0 +1,33 @@
+#pragma once
+// An analysis pass over the frames of a strain window, as MDAnalysis's AnalysisBase or a freud
+// compute object: prepare, one frame at a time, conclude. Frames are read one at a time, so a
+// pass holds one frame and its own accumulators, whatever the length of the trajectory.
+#include "libdem/format/run_file_reader.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace dem::analysis {
+
+/// The frames of a run whose strain lies in [from, to] (a frame's strain is that of the sample
+/// of its step: every frame step is a sample step).
+struct FrameWindow {
+    double from = 0.0, to = 0.0;
+    std::vector<std::size_t> frames; ///< indices into the file's frames, in time order
+    std::vector<double> strain;      ///< of each
+    double shear_rate = 0.0;         ///< in force at the run's end
+};
+FrameWindow frameWindow(const RunFileReader& file, double from, double to);
+
+class FramePass {
+public:
+    virtual ~FramePass() = default;
+    virtual void prepare(const FrameWindow& window) = 0;
+    virtual void frame(const Frame& frame, double strain) = 0;
+    virtual void conclude() = 0;
+};
+
+/// Runs `pass` over the frames of `window`.
+void runPass(const RunFileReader& file, const FrameWindow& window, FramePass& pass);
+
+} // namespace dem::analysis
