@@ -1,5 +1,7 @@
 #include "libanalysis/frame_pass.hpp"
 
+#include "libdem/core/observables.hpp"
+
 #include <map>
 
 namespace dem::analysis {
@@ -8,8 +10,8 @@ FrameWindow frameWindow(const RunFileReader& file, double from, double to) {
     FrameWindow w;
     w.from = from;
     w.to = to;
-    const std::vector<std::int64_t> steps = file.observableSteps("strain");
-    const std::vector<double> strain = file.observable("strain");
+    const std::vector<std::int64_t> steps = file.observableSteps(kStrainSeries);
+    const std::vector<double> strain = file.observable(kStrainSeries);
     std::map<std::int64_t, double> strain_of;
     for (std::size_t k = 0; k < steps.size() && k < strain.size(); ++k)
         strain_of[steps[k]] = strain[k];

@@ -8,7 +8,7 @@ WindowStatistics windowStatistics(const RunFileReader& file, double from, double
     WindowStatistics w;
     w.from = from;
     w.to = to;
-    const std::vector<double> strain = file.observable("strain");
+    const std::vector<double> strain = file.observable(kStrainSeries);
     std::vector<std::size_t> rows;
     for (std::size_t k = 0; k < strain.size(); ++k)
         if (strain[k] >= from && strain[k] <= to) rows.push_back(k);
@@ -22,7 +22,7 @@ WindowStatistics windowStatistics(const RunFileReader& file, double from, double
         w.last = strain[rows.back()];
     }
     for (const std::string& name : observableNames()) {
-        if (name == "strain") continue;
+        if (name == kStrainSeries) continue;
         const std::vector<double> v = file.observable(name);
         std::vector<double> in_window;
         in_window.reserve(rows.size());

@@ -41,6 +41,9 @@ struct Observables {
     std::int64_t max_overlap_id_i = -1, max_overlap_id_j = -1; ///< the pair of the largest fraction
 };
 
+/// The series that gives each sample's strain (the first of observableNames()).
+inline constexpr const char* kStrainSeries = "strain";
+
 /// Names of the scalar time series, in the order of `flatten`.
 const std::vector<std::string>& observableNames();
 std::vector<double> flatten(const Observables& o);

@@ -23,10 +23,10 @@ TABLE = "libdem/core/run_parameters.cpp"
 # A key's name as a string literal outside the table, and why that is not a second definition.
 ALLOWED = {
     ("strain", "libdem/core/observables.cpp"): "the observable 'strain' (a series name)",
+    ("strain", "libdem/core/observables.hpp"): "kStrainSeries, that series' name",
     ("strain", "libdem/format/layout.hpp"): "the checkpoint dataset /checkpoints/strain",
     ("strain", "libdem/format/run_file_writer.cpp"): "the checkpoint dataset /checkpoints/strain",
     ("strain", "libdem/format/run_file_reader.cpp"): "the checkpoint dataset /checkpoints/strain",
-    ("strain", "libanalysis/stats/window_statistics.cpp"): "the observable 'strain'",
     ("threads", "libdem/format/run_file_writer.cpp"): "the schema's attribute /parameters@threads",
     ("out", "tools/dem-sim/main.cpp"): "whether --out was given (a branch goes to a new file)",
     ("out", "tools/dem-export/main.cpp"): "dem-export's own --out option",
