@@ -3,13 +3,17 @@ add_library(dem_tool STATIC common/tool.cpp)
 target_include_directories(dem_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dem_tool PUBLIC dem_core Boost::program_options nlohmann_json::nlohmann_json)
 
+# What the analysis tools share: their options and the opening of a run file.
+add_library(dem_run_file_tool STATIC common/run_file_tool.cpp)
+target_link_libraries(dem_run_file_tool PUBLIC dem_tool dem_format)
+
 # File tools: the format and the analysis alone.
 add_executable(dem-export dem-export/main.cpp)
 target_link_libraries(dem-export PRIVATE dem_tool dem_analysis)
 add_executable(dem-stats dem-stats/main.cpp)
-target_link_libraries(dem-stats PRIVATE dem_tool dem_analysis)
+target_link_libraries(dem-stats PRIVATE dem_run_file_tool dem_analysis)
 add_executable(dem-dist dem-dist/main.cpp)
-target_link_libraries(dem-dist PRIVATE dem_tool dem_analysis)
+target_link_libraries(dem-dist PRIVATE dem_run_file_tool dem_analysis)
 add_executable(dem-log dem-log/main.cpp)
 target_link_libraries(dem-log PRIVATE dem_tool dem_format)
 

@@ -31,7 +31,7 @@ LAYERS = {
     "tools/dem-log": [CORE, FORMAT],
     "tools/dem-stats": [CORE, FORMAT, ANALYSIS],
     "tools/dem-dist": [CORE, FORMAT, ANALYSIS],
-    "tools/common": [CORE],
+    "tools/common": [CORE, FORMAT],  # the front end, and the file tools' opening of run files
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"((?:libdem|libanalysis)/[^"]+)"', re.M)
 

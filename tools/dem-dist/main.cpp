@@ -1,5 +1,5 @@
 // dem-dist: single-particle distributions pooled over the frames of a strain window.
-#include "common/tool.hpp"
+#include "common/run_file_tool.hpp"
 
 #include "libanalysis/dist/particle_distributions.hpp"
 #include "libdem/format/json_text.hpp"
@@ -34,29 +34,21 @@ int main(int argc, char** argv) {
                       "Single-particle distributions pooled over the frames of a strain window: "
                       "the PDFs of p_i/p_rms and tau_i/tau_rms (each frame by its own rms), and "
                       "the CDF of |omega_i|/(rate/2) with its median."};
-    std::vector<std::string> files;
-    std::string window;
-    bool csv = false;
-    t.options.add_options()("files", po::value(&files)->multitoken(),
-                            "run files written by dem-sim")(
-        "window", po::value(&window),
-        "strain window START:END (default: each run's window-start:window-end)")(
-        "csv", po::bool_switch(&csv), "rows file,quantity,x,value instead of JSON");
-    t.positional.add("files", -1);
+    dem::tool::RunFileArguments args;
+    dem::tool::addRunFileOptions(t, args, "rows file,quantity,x,value instead of JSON");
+    const std::vector<std::string>& files = args.files;
+    const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
         if (files.empty()) throw dem::tool::UsageError("no run file given");
-        std::optional<std::pair<double, double>> asked;
-        if (!window.empty()) asked = dem::tool::parseStrainWindow(window);
+        if (!args.window.empty())
+            (void)dem::tool::parseStrainWindow(args.window); // before any file
         dem::Json records = dem::Json::array();
         if (csv) std::cout << "file,quantity,x,value\n";
         std::cout.precision(std::numeric_limits<double>::max_digits10);
         for (const std::string& path : files) {
-            const dem::RunFileReader file(path);
-            if (!file.hasRun())
-                throw std::runtime_error(path + ": holds an unfinished preparation and no frames");
-            const dem::RunParameters p = file.checkpoint(file.checkpointCount() - 1).parameters;
-            const double from = asked ? asked->first : p.window_start;
-            const double to = asked ? asked->second : p.window_end;
+            const dem::tool::OpenedRun run = dem::tool::openRun(path, args.window);
+            const double from = run.from, to = run.to;
+            const dem::RunFileReader& file = run.file;
             const auto w = dem::analysis::frameWindow(file, from, to);
             if (w.frames.empty()) {
                 char m[256];

@@ -1,5 +1,5 @@
 // dem-stats: the window statistics of one or more run files, with standard errors by blocking.
-#include "common/tool.hpp"
+#include "common/run_file_tool.hpp"
 
 #include "libanalysis/stats/window_statistics.hpp"
 #include "libdem/format/json_text.hpp"
@@ -26,33 +26,22 @@ int main(int argc, char** argv) {
         "dem-stats", "dem-stats RUN.h5 [RUN.h5 ...] [--window A:B] [--csv]",
         "The mean of every observable over a strain window, with its standard error by blocking "
         "(Flyvbjerg-Petersen) and the number of independent blocks, one record per run file."};
-    std::vector<std::string> files;
-    std::string window;
-    bool csv = false;
-    t.options.add_options()("files", po::value(&files)->multitoken(),
-                            "run files written by dem-sim")(
-        "window", po::value(&window),
-        "strain window START:END (default: each run's window-start:window-end)")(
-        "csv", po::bool_switch(&csv), "one CSV row per file instead of JSON");
-    t.positional.add("files", -1);
+    dem::tool::RunFileArguments args;
+    dem::tool::addRunFileOptions(t, args, "one CSV row per file instead of JSON");
+    const std::vector<std::string>& files = args.files;
+    const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
         if (files.empty()) throw dem::tool::UsageError("no run file given");
-        std::optional<std::pair<double, double>> asked;
-        if (!window.empty()) asked = dem::tool::parseStrainWindow(window);
+        if (!args.window.empty())
+            (void)dem::tool::parseStrainWindow(args.window); // before any file
         dem::Json records = dem::Json::array();
         std::vector<dem::analysis::WindowStatistics> all;
         std::vector<dem::RunParameters> parameters;
         for (const std::string& path : files) {
-            if (path.size() > 8 && path.compare(path.size() - 8, 8, ".partial") == 0)
-                throw std::runtime_error(path + ": is a writer's working copy, not a committed "
-                                                "run file (read the file without .partial)");
-            const dem::RunFileReader file(path);
-            if (!file.hasRun())
-                throw std::runtime_error(path + ": holds an unfinished preparation and no samples");
-            // The parameters in force at the run's end (a restart may have moved the window).
-            const dem::RunParameters p = file.checkpoint(file.checkpointCount() - 1).parameters;
-            const double from = asked ? asked->first : p.window_start;
-            const double to = asked ? asked->second : p.window_end;
+            const dem::tool::OpenedRun run = dem::tool::openRun(path, args.window);
+            const dem::RunParameters& p = run.parameters;
+            const double from = run.from, to = run.to;
+            const dem::RunFileReader& file = run.file;
             const auto w = dem::analysis::windowStatistics(file, from, to);
             if (w.samples == 0) {
                 char m[256];

@@ -1,0 +1,31 @@
+#include "common/run_file_tool.hpp"
+
+#include <stdexcept>
+#include <tuple>
+
+namespace dem::tool {
+
+void addRunFileOptions(Tool& tool, RunFileArguments& args, const std::string& csv_help) {
+    tool.options.add_options()("files", po::value(&args.files)->multitoken(),
+                               "run files written by dem-sim")(
+        "window", po::value(&args.window),
+        "strain window START:END (default: each run's window-start:window-end)")(
+        "csv", po::bool_switch(&args.csv), csv_help.c_str());
+    tool.positional.add("files", -1);
+}
+
+OpenedRun openRun(const std::string& path, const std::string& window) {
+    if (path.size() > 8 && path.compare(path.size() - 8, 8, ".partial") == 0)
+        throw std::runtime_error(path + ": is a writer's working copy, not a committed run file "
+                                        "(read the file without .partial)");
+    OpenedRun run{RunFileReader(path), {}, 0.0, 0.0};
+    if (!run.file.hasRun())
+        throw std::runtime_error(path + ": holds an unfinished preparation and no run yet");
+    run.parameters = run.file.checkpoint(run.file.checkpointCount() - 1).parameters;
+    run.from = run.parameters.window_start;
+    run.to = run.parameters.window_end;
+    if (!window.empty()) std::tie(run.from, run.to) = parseStrainWindow(window);
+    return run;
+}
+
+} // namespace dem::tool

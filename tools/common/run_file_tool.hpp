@@ -1,0 +1,35 @@
+#pragma once
+// What the analysis tools (dem-stats, dem-dist) share beyond the front end: their common options
+// (run files, --window, --csv) and the opening of a run file with its window.
+#include "common/tool.hpp"
+
+#include "libdem/core/run_parameters.hpp"
+#include "libdem/format/run_file_reader.hpp"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dem::tool {
+
+struct RunFileArguments {
+    std::vector<std::string> files;
+    std::string window;
+    bool csv = false;
+};
+/// Adds the positional run files, --window START:END and --csv (`csv_help` says what it gives).
+void addRunFileOptions(Tool& tool, RunFileArguments& args, const std::string& csv_help);
+
+/// A committed run file whose run has begun, the parameters in force at its end (a restart may
+/// have moved the window) and the window to analyse: `window` if given, else the run's own.
+struct OpenedRun {
+    RunFileReader file;
+    RunParameters parameters;
+    double from = 0.0, to = 0.0;
+};
+/// Refuses, naming the file, a writer's working copy (.partial) and a file whose preparation has
+/// not finished; a malformed window is a UsageError.
+OpenedRun openRun(const std::string& path, const std::string& window);
+
+} // namespace dem::tool
