@@ -14,6 +14,11 @@ void addRunFileOptions(Tool& tool, RunFileArguments& args, const std::string& cs
     tool.positional.add("files", -1);
 }
 
+void checkRunFileArguments(const RunFileArguments& args) {
+    if (args.files.empty()) throw UsageError("no run file given");
+    if (!args.window.empty()) (void)parseStrainWindow(args.window);
+}
+
 OpenedRun openRun(const std::string& path, const std::string& window) {
     if (path.size() > 8 && path.compare(path.size() - 8, 8, ".partial") == 0)
         throw std::runtime_error(path + ": is a writer's working copy, not a committed run file "

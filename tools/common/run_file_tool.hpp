@@ -21,6 +21,9 @@ struct RunFileArguments {
 /// Adds the positional run files, --window START:END and --csv (`csv_help` says what it gives).
 void addRunFileOptions(Tool& tool, RunFileArguments& args, const std::string& csv_help);
 
+/// UsageError without a run file or with a malformed --window, before any file is read.
+void checkRunFileArguments(const RunFileArguments& args);
+
 /// A committed run file whose run has begun, the parameters in force at its end (a restart may
 /// have moved the window) and the window to analyse: `window` if given, else the run's own.
 struct OpenedRun {

@@ -39,9 +39,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string>& files = args.files;
     const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
-        if (files.empty()) throw dem::tool::UsageError("no run file given");
-        if (!args.window.empty())
-            (void)dem::tool::parseStrainWindow(args.window); // before any file
+        dem::tool::checkRunFileArguments(args);
         dem::Json records = dem::Json::array();
         if (csv) std::cout << "file,quantity,x,value\n";
         std::cout.precision(std::numeric_limits<double>::max_digits10);

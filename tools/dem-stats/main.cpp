@@ -15,12 +15,6 @@
 #include <variant>
 #include <vector>
 
-namespace {
-
-/// "A:B" in strain.
-
-} // namespace
-
 int main(int argc, char** argv) {
     dem::tool::Tool t{
         "dem-stats", "dem-stats RUN.h5 [RUN.h5 ...] [--window A:B] [--csv]",
@@ -31,9 +25,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string>& files = args.files;
     const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
-        if (files.empty()) throw dem::tool::UsageError("no run file given");
-        if (!args.window.empty())
-            (void)dem::tool::parseStrainWindow(args.window); // before any file
+        dem::tool::checkRunFileArguments(args);
         dem::Json records = dem::Json::array();
         std::vector<dem::analysis::WindowStatistics> all;
         std::vector<dem::RunParameters> parameters;
