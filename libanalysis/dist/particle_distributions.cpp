@@ -72,6 +72,7 @@ void ParticleDistributions::frame(const Frame& f, double) {
         spin_.add(std::fabs(p.omega[i]) / half_rate_);
     }
     ++frames_;
+    particles_ = n;
 }
 
 } // namespace dem::analysis

@@ -46,6 +46,7 @@ public:
     const Histogram& torque() const { return torque_; }
     const Histogram& spin() const { return spin_; }
     std::size_t frames() const { return frames_; }
+    std::size_t particles() const { return particles_; } ///< of each frame
 
 private:
     double half_rate_ = 0.0;
@@ -53,6 +54,7 @@ private:
     Histogram torque_{-kRange, kRange, kBins};
     Histogram spin_{0.0, kSpinRange, kSpinBins};
     std::size_t frames_ = 0;
+    std::size_t particles_ = 0;
 };
 
 } // namespace dem::analysis

@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
             records.push_back({{"file", path},
                                {"window", {from, to}},
                                {"frames", d.frames()},
-                               {"particles", file.frame(w.frames.front()).particles.size()},
+                               {"particles", d.particles()},
                                {"pressure_pdf", pdf(d.pressure())},
                                {"torque_pdf", pdf(d.torque())},
                                {"spin_cdf",
