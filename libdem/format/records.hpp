@@ -24,6 +24,18 @@ struct RunFileMetadata {
     std::string kernel;     ///< the pair kernel the run uses (/parameters@kernel)
 };
 
+/// One interacting pair of a frame (r < l_c, schema 1.5) and the forces on i from j that the pair
+/// kernel applied at the frame's step (eqs. fc, fd, ft). Signs as the contact law: n_ij =
+/// (r_i - r_j) / r, a positive normal force pushes i away from j; the force on j is the negation.
+/// A contact (r < d_ij) has normal_conservative > 0; a pair in the attractive shell
+/// d_ij <= r < l_c has normal_conservative <= 0 and no dissipative or tangential force. Units kn d0.
+struct FramePair {
+    std::int64_t id_i = 0, id_j = 0; ///< id_i < id_j
+    double normal_conservative = 0.0; ///< F_c of eq. (fc): repulsion > 0, attraction < 0
+    double normal_dissipative = 0.0;  ///< F_d = -eta_n v_n of eq. (fd)
+    double tangential_x = 0.0, tangential_y = 0.0; ///< F_t on i of eq. (ft), lab frame
+};
+
 /// One snapshot: the state of every particle and the box at one step.
 struct Frame {
     std::int64_t step = 0;
@@ -33,6 +45,8 @@ struct Frame {
     double shear_velocity = 0.0;
     Particles particles;
     std::vector<double> pressure; ///< p_i^(c), by particle
+    /// The interacting pairs, ordered by (id_i, id_j); absent in files before schema 1.5.
+    std::optional<std::vector<FramePair>> pairs;
 };
 
 /// The full state of a run at one step: everything needed to continue it bit for bit.
