@@ -14,6 +14,8 @@ add_executable(dem-stats dem-stats/main.cpp)
 target_link_libraries(dem-stats PRIVATE dem_run_file_tool dem_analysis)
 add_executable(dem-dist dem-dist/main.cpp)
 target_link_libraries(dem-dist PRIVATE dem_run_file_tool dem_analysis)
+add_executable(dem-corr dem-corr/main.cpp)
+target_link_libraries(dem-corr PRIVATE dem_run_file_tool dem_analysis)
 add_executable(dem-log dem-log/main.cpp)
 target_link_libraries(dem-log PRIVATE dem_tool dem_format)
 
