@@ -96,6 +96,8 @@ void RunParameters::validate() const {
         bad("sample-interval", static_cast<double>(sample_interval), "must be >= 1");
     if (frame_interval < 0)
         bad("frame-interval", static_cast<double>(frame_interval), "must be >= 0");
+    if (!(frame_strain >= 0.0) || !std::isfinite(frame_strain))
+        bad("frame-strain", frame_strain, "must be a finite number >= 0");
     if (!(window_end >= window_start)) bad("window-end", window_end, "must be >= window-start");
     if (profile_bins < 0) bad("profile-bins", profile_bins, "must be >= 0");
     if (threads < 0) bad("threads", threads, "must be >= 0 (0: every CPU this process may use)");
@@ -245,6 +247,11 @@ const std::vector<ParameterSpec>& parameterTable() {
             "frame-interval", "0", "steps",
             "steps between snapshot frames; 0: the first and last only", kFree, kStored,
             [](RunParameters & p) -> auto& { return p.frame_interval; }),
+        key<double>(
+            "frame-strain", "0.05", "-",
+            "strain between snapshot frames inside the window [window-start, window-end], "
+            "which the distributions, profiles and correlations pool; 0: off",
+            kFree, kStored, [](RunParameters & p) -> auto& { return p.frame_strain; }),
         key<double>(
             "window-start", "8", "-", "start of the strain window of the averages", kFree, kStored,
             [](RunParameters & p) -> auto& { return p.window_start; }),

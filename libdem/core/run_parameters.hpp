@@ -44,6 +44,7 @@ struct RunParameters {
     // sampling and output
     std::int64_t sample_interval;
     std::int64_t frame_interval; ///< 0: first and last frame only
+    double frame_strain;         ///< strain between frames inside the window; 0: none by strain
     double window_start;
     double window_end;
     int profile_bins; ///< 0: bins about 2 d0 wide

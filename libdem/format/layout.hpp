@@ -26,6 +26,10 @@ inline const FrameElement kParticleElements[] = {{"position", 3}, {"velocity", 3
 inline const char* const kBoxElements[] = {"box/edges", "box/lees_edwards/offset",
                                            "box/lees_edwards/shear_velocity"};
 inline const char* const kCheckpointDoubles[] = {"time", "strain"};
+/// 1.5: each frame's interacting pairs, a flat table with per-frame row ranges (as checkpoints'
+/// contacts): first and count by frame; ids, normal (F_c, F_d) and tangential (x, y) by pair.
+inline const char* const kPairGroup = "/pairs";
+inline const char* const kPairFrameColumns[] = {"first", "count"};
 inline const char* const kEventStrings[] = {"wall_clock", "kind", "detail"};
 
 } // namespace dem::layout

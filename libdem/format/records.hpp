@@ -4,6 +4,7 @@
 // the reader returns them; the protocol layer converts between them and a running Simulation.
 // Units: d0, m0, kn, sqrt(m0/kn); particles in ascending id order.
 #include "libdem/core/contact_record.hpp"
+#include "libdem/core/frame_pair.hpp"
 #include "libdem/core/lees_edwards_box.hpp"
 #include "libdem/core/neighbor_list_record.hpp"
 #include "libdem/core/particles.hpp"
@@ -22,18 +23,6 @@ struct RunFileMetadata {
     std::string scene_text; ///< the scene file as given (empty without one)
     std::string author;     ///< who ran it (H5MD author name)
     std::string kernel;     ///< the pair kernel the run uses (/parameters@kernel)
-};
-
-/// One interacting pair of a frame (r < l_c, schema 1.5) and the forces on i from j that the pair
-/// kernel applied at the frame's step (eqs. fc, fd, ft). Signs as the contact law: n_ij =
-/// (r_i - r_j) / r, a positive normal force pushes i away from j; the force on j is the negation.
-/// A contact (r < d_ij) has normal_conservative > 0; a pair in the attractive shell
-/// d_ij <= r < l_c has normal_conservative <= 0 and no dissipative or tangential force. Units kn d0.
-struct FramePair {
-    std::int64_t id_i = 0, id_j = 0; ///< id_i < id_j
-    double normal_conservative = 0.0; ///< F_c of eq. (fc): repulsion > 0, attraction < 0
-    double normal_dissipative = 0.0;  ///< F_d = -eta_n v_n of eq. (fd)
-    double tangential_x = 0.0, tangential_y = 0.0; ///< F_t on i of eq. (ft), lab frame
 };
 
 /// One snapshot: the state of every particle and the box at one step.

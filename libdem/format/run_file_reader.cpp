@@ -87,6 +87,7 @@ RunFileReader::RunFileReader(const std::string& path)
         frame_steps_ = h5::readInts(f, kFrameStep);
         checkpoint_steps_ = h5::readInts(f, "/checkpoints/step");
     }
+    has_pairs_ = !preparing_ && h5::exists(f, kPairGroup);
     if (h5::exists(f, kPreparationGroup))
         preparation_steps_ = h5::readInts(f, std::string(kPreparationGroup) + "/checkpoints/step");
 }
@@ -284,7 +285,46 @@ Frame RunFileReader::frame(std::size_t k) const {
     h5::Handle box = h5::openGroup(f, g + "/box");
     fr.xlo = h5::readDoubleAttribute(box.id(), "origin_x");
     fr.ylo = h5::readDoubleAttribute(box.id(), "origin_y");
+    if (has_pairs_) fr.pairs = readPairs(k, p);
     return fr;
+}
+
+std::vector<FramePair> RunFileReader::readPairs(std::size_t k, const Particles& p) const {
+    const hid_t f = file_.id();
+    const std::string g = std::string(kPairGroup) + "/";
+    auto damaged = [&](const std::string& what) {
+        return h5::H5Error(path_ + ": the pairs of frame " + std::to_string(k) + " " + what +
+                           " (damaged file?)");
+    };
+    if (k >= h5::dimensions(h5::openDataset(f, g + "first").id()).at(0))
+        throw damaged("are missing");
+    const std::int64_t first = h5::readIntRows(f, g + "first", k, 1).at(0);
+    const std::int64_t count = h5::readIntRows(f, g + "count", k, 1).at(0);
+    const auto rows =
+        static_cast<std::int64_t>(h5::dimensions(h5::openDataset(f, g + "ids").id()).at(0));
+    if (first < 0 || count < 0 || first + count > rows)
+        throw damaged("name rows " + std::to_string(first) + " + " + std::to_string(count) +
+                      " of a table of " + std::to_string(rows));
+    const std::vector<std::int64_t> ids = h5::readIntRows(f, g + "ids", first, count);
+    const std::vector<double> normal = h5::readDoubleRows(f, g + "normal", first, count);
+    const std::vector<double> tangential = h5::readDoubleRows(f, g + "tangential", first, count);
+    const auto m = static_cast<std::size_t>(count);
+    if (ids.size() != 2 * m || normal.size() != 2 * m || tangential.size() != 2 * m)
+        throw damaged("have tables of different shapes");
+    const std::int64_t id_lo = p.size() ? p.id.front() : 0, id_hi = p.size() ? p.id.back() : -1;
+    std::vector<FramePair> out(m);
+    for (std::size_t q = 0; q < m; ++q) {
+        FramePair& e = out[q];
+        e = {ids[2 * q],        ids[2 * q + 1],    normal[2 * q],
+             normal[2 * q + 1], tangential[2 * q], tangential[2 * q + 1]};
+        if (!(e.id_i < e.id_j) || e.id_i < id_lo || e.id_j > id_hi)
+            throw damaged("hold the pair (" + std::to_string(e.id_i) + ", " +
+                          std::to_string(e.id_j) + ")");
+        if (!std::isfinite(e.normal_conservative) || !std::isfinite(e.normal_dissipative) ||
+            !std::isfinite(e.tangential_x) || !std::isfinite(e.tangential_y))
+            throw damaged("hold a non-finite force");
+    }
+    return out;
 }
 
 std::map<std::string, ParameterValue> RunFileReader::parameters() const {

@@ -23,8 +23,10 @@ public:
     SchemaVersion version() const { return version_; }
     std::size_t frameCount() const { return frame_steps_.size(); }
     const std::vector<std::int64_t>& frameSteps() const { return frame_steps_; }
-    /// Frame k, reading that frame's rows alone.
+    /// Frame k, reading that frame's rows alone (with its pairs from schema 1.5 on).
     Frame frame(std::size_t k) const;
+    /// Whether frames carry their interacting pairs (schema 1.5 on).
+    bool hasPairs() const { return has_pairs_; }
     /// Parameters as stored at creation, by name.
     std::map<std::string, ParameterValue> parameters() const;
     /// Time series of one observable.
@@ -47,7 +49,9 @@ public:
 private:
     std::string path_;
     h5::Handle file_;
+    std::vector<FramePair> readPairs(std::size_t k, const Particles& particles) const;
     SchemaVersion version_;
+    bool has_pairs_ = false;
     std::vector<std::int64_t> frame_steps_;
     std::vector<std::int64_t> checkpoint_steps_;
     std::vector<std::int64_t> preparation_steps_;

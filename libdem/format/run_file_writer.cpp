@@ -108,7 +108,7 @@ RunFileWriter::RunFileWriter(RunFileWriter&& o) noexcept
       observable_series_(std::move(o.observable_series_)),
       checkpoint_series_(std::move(o.checkpoint_series_)),
       preparation_series_(std::move(o.preparation_series_)),
-      event_series_(std::move(o.event_series_)) {}
+      pair_series_(std::move(o.pair_series_)), event_series_(std::move(o.event_series_)) {}
 
 RunFileWriter::~RunFileWriter() {
     if (path_.empty()) return; // moved from
@@ -126,7 +126,7 @@ RunFileWriter::RunFileWriter(const std::string& path, const RunParameters& param
     startFile();
     const hid_t f = file_.id();
     writeHeader(f, params, meta, kRunMinor);
-    createRunLayout(f, p, initial_box);
+    createRunLayout(f, p, initial_box, true);
     createEvents(f);
     openSeries();
 }
@@ -153,7 +153,8 @@ void RunFileWriter::beginRun(const Particles& p, const LeesEdwardsBox& initial_b
     if (h5::exists(file_.id(), kParticleGroup))
         throw h5::H5Error(path_ + ": the run has begun already");
     closeSeries();
-    createRunLayout(file_.id(), p, initial_box);
+    // A preparation file an older version started keeps its minor: frames without pairs.
+    createRunLayout(file_.id(), p, initial_box, fileMinor() >= kPairsMinor);
     openSeries();
 }
 
@@ -193,8 +194,8 @@ void RunFileWriter::writeHeader(hid_t f, const RunParameters& params, const RunF
     }
 }
 
-void RunFileWriter::createRunLayout(hid_t f, const Particles& p,
-                                    const LeesEdwardsBox& initial_box) {
+void RunFileWriter::createRunLayout(hid_t f, const Particles& p, const LeesEdwardsBox& initial_box,
+                                    bool with_pairs) {
     h5::Handle all = h5::createGroup(f, kParticleGroup);
     writeStaticParticles(all.id(), p);
     const hsize_t n = p.size();
@@ -234,6 +235,15 @@ void RunFileWriter::createRunLayout(hid_t f, const Particles& p,
     createValue(std::string(kParticleGroup) + "/box/lees_edwards/shear_velocity", {}, 64, false);
     for (const std::string& name : observableNames())
         createValue("/observables/" + name, {}, 1024, true);
+    if (with_pairs) {
+        h5::Handle pairs = h5::createGroup(f, kPairGroup);
+        for (const char* name : kPairFrameColumns)
+            h5::Series::create(pairs.id(), name, H5T_NATIVE_INT64, {}, 64);
+        // 4096 rows (128 KiB of forces) per chunk: a frame of N = 8192 reads a few chunks.
+        h5::Series::create(pairs.id(), "ids", H5T_NATIVE_INT64, {2}, 4096);
+        h5::Series::create(pairs.id(), "normal", H5T_NATIVE_DOUBLE, {2}, 4096);
+        h5::Series::create(pairs.id(), "tangential", H5T_NATIVE_DOUBLE, {2}, 4096);
+    }
 
     h5::Handle cp = h5::createGroup(f, "checkpoints");
     h5::writeAttribute(
@@ -281,6 +291,13 @@ void RunFileWriter::openSeries() {
         for (const std::string& name : observableNames())
             observable_series_.push_back(open("/observables/" + name, true));
         checkpoint_series_ = openCheckpointSeries(f, "/checkpoints/");
+        if (h5::exists(f, kPairGroup)) {
+            const std::string g = std::string(kPairGroup) + "/";
+            for (const char* name : {"first", "count", "ids"})
+                pair_series_[name] = h5::Series::open(f, g + name, H5T_NATIVE_INT64);
+            for (const char* name : {"normal", "tangential"})
+                pair_series_[name] = h5::Series::open(f, g + name, H5T_NATIVE_DOUBLE);
+        }
     }
     if (h5::exists(f, kPreparationGroup))
         preparation_series_ =
@@ -339,8 +356,38 @@ void RunFileWriter::appendFrame(const Frame& frame) {
     const double offset = frame.offset, shear_velocity = frame.shear_velocity;
     add("box/lees_edwards/offset", &offset);
     add("box/lees_edwards/shear_velocity", &shear_velocity);
+    if (!pair_series_.empty()) appendPairs(frame);
     appendEvent(step, time, "snapshot",
                 Json{{"frame", static_cast<std::int64_t>(position.value.rows()) - 1}});
+}
+
+void RunFileWriter::appendPairs(const Frame& frame) {
+    if (!frame.pairs)
+        throw std::logic_error(path_ + ": a frame without its pairs, in a file that stores them");
+    const std::vector<FramePair>& pairs = *frame.pairs;
+    const std::size_t m = pairs.size();
+    std::vector<std::int64_t> ids(2 * m);
+    std::vector<double> normal(2 * m), tangential(2 * m);
+    for (std::size_t k = 0; k < m; ++k) {
+        ids[2 * k] = pairs[k].id_i;
+        ids[2 * k + 1] = pairs[k].id_j;
+        normal[2 * k] = pairs[k].normal_conservative;
+        normal[2 * k + 1] = pairs[k].normal_dissipative;
+        tangential[2 * k] = pairs[k].tangential_x;
+        tangential[2 * k + 1] = pairs[k].tangential_y;
+    }
+    const std::int64_t first = static_cast<std::int64_t>(pair_series_.at("ids").rows());
+    const std::int64_t count = static_cast<std::int64_t>(m);
+    pair_series_.at("ids").appendRows(ids.data(), m);
+    pair_series_.at("normal").appendRows(normal.data(), m);
+    pair_series_.at("tangential").appendRows(tangential.data(), m);
+    pair_series_.at("first").append(&first);
+    pair_series_.at("count").append(&count);
+}
+
+int RunFileWriter::fileMinor() const {
+    h5::Handle mod = h5::openGroup(file_.id(), "h5md/modules/dem2d");
+    return h5::readIntVectorAttribute(mod.id(), "version").at(1);
 }
 
 void RunFileWriter::appendObservables(std::int64_t step, double time, const Observables& o) {
@@ -477,6 +524,7 @@ void RunFileWriter::closeSeries() {
     observable_series_.clear();
     checkpoint_series_.clear();
     preparation_series_.clear();
+    pair_series_.clear();
     event_series_.clear();
 }
 

@@ -79,7 +79,10 @@ private:
     void startFile();
     static void writeHeader(hid_t f, const RunParameters& params, const RunFileMetadata& meta,
                             int minor);
-    void createRunLayout(hid_t f, const Particles& particles, const LeesEdwardsBox& box);
+    void createRunLayout(hid_t f, const Particles& particles, const LeesEdwardsBox& box,
+                         bool with_pairs);
+    void appendPairs(const Frame& frame);
+    int fileMinor() const;
     static void createEvents(hid_t f);
     void openSeries();
     void closeSeries();
@@ -94,6 +97,7 @@ private:
     std::vector<TimeSeries> observable_series_;
     SeriesMap checkpoint_series_;
     SeriesMap preparation_series_; ///< /preparation/checkpoints, while a preparation is recorded
+    SeriesMap pair_series_;        ///< /pairs (1.5), empty in older files
     std::map<std::string, h5::Series> event_series_;
 };
 

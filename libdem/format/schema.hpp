@@ -6,12 +6,14 @@ namespace dem {
 
 inline constexpr int kSchemaMajor = 1;
 /// The newest minor this code reads and writes.
-inline constexpr int kSchemaMinor = 4;
+inline constexpr int kSchemaMinor = 5;
 /// A file declares the earliest minor whose layout describes it (as HDF5 writes the earliest
-/// format that can express an object): 1.3 unless its preparation was checkpointed, which 1.4
-/// added. Older readers of the major then read every file that needs nothing newer.
-inline constexpr int kRunMinor = 3;
-inline constexpr int kPreparationMinor = 4;
+/// format that can express an object). Every file this code starts stores its frames' pairs,
+/// which 1.5 added; a file of an older minor continued by a restart keeps its minor and layout.
+inline constexpr int kRunMinor = 5;
+inline constexpr int kPreparationMinor = 5;
+/// The first minor whose frames carry their interacting pairs (/pairs).
+inline constexpr int kPairsMinor = 5;
 /// The H5MD particle group every frame element lives under.
 inline constexpr const char* kParticleGroup = "/particles/all";
 /// 1.4: the relaxation checkpoints of a preparation that was interrupted or ran long.

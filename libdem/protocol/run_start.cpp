@@ -100,6 +100,7 @@ void shearFromPrepared(const Relaxation& relaxation, std::optional<RunFileWriter
 void startShear(Simulation& sim, RunFileWriter& writer, const RunParameters& params,
                 const RunHooks& hooks, RunReport& report) {
     const auto shear_start = Clock::now();
+    sim.recordPairs(true);
     sim.setup(true);
     ShearLoop loop(sim, writer, params, hooks, report);
     loop.record(true);

@@ -31,6 +31,7 @@ void ShearLoop::run(std::int64_t target) {
             report_.steps_run += quiet;
         }
         if (sample) {
+            sim_.recordPairs(frame);
             sim_.step(true);
             ++report_.steps_run;
             if (!std::isfinite(sim_.observables().kinetic_energy))

@@ -8,6 +8,7 @@
 #include "libdem/protocol/run_protocol.hpp"
 #include "libdem/protocol/state_exchange.hpp"
 
+#include <cmath>
 #include <cstdint>
 
 namespace dem {
@@ -33,7 +34,22 @@ public:
     }
     static constexpr std::int64_t kProgressSteps = 256; ///< a progress line every so many steps
     bool isFrameStep(std::int64_t step, std::int64_t target) const {
-        return step == target || (params_.frame_interval > 0 && step % params_.frame_interval == 0);
+        return step == target ||
+               (params_.frame_interval > 0 && step % params_.frame_interval == 0) ||
+               isWindowFrameStep(step);
+    }
+    /// frame-strain: inside [window-start, window-end], the first step of the window and the
+    /// first step at or past each multiple of frame-strain (strains as the box computes them).
+    bool isWindowFrameStep(std::int64_t step) const {
+        if (params_.frame_strain <= 0.0) return false;
+        LeesEdwardsBox probe = sim_.box();
+        probe.setStep(step);
+        const double now = probe.strain();
+        if (now < params_.window_start || now > params_.window_end) return false;
+        probe.setStep(step - 1);
+        const double before = probe.strain();
+        return before < params_.window_start ||
+               std::floor(now / params_.frame_strain) != std::floor(before / params_.frame_strain);
     }
     bool isSampleStep(std::int64_t step, std::int64_t target) const {
         return isFrameStep(step, target) || step % params_.sample_interval == 0;

@@ -23,6 +23,7 @@ Frame frameOf(const Simulation& sim) {
     f.shear_velocity = box.shearVelocity();
     f.particles = sim.particles();
     f.pressure = sim.particlePressure();
+    f.pairs = sim.pairs();
     return f;
 }
 

@@ -179,7 +179,7 @@ void ForceField::compute(const std::vector<simd::ParticleRecord>& records, Parti
                          const LeesEdwardsBox& box, NeighborList& list, ParticleVirials* sample,
                          bool update_history) {
     prepare(records, list);
-    if (sample) sample->beginSample(p.size());
+    if (sample) sample->beginSample(p.size(), list.tableSize());
     const double approach = list.approach();
 #pragma omp parallel
     {

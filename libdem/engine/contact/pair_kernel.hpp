@@ -117,6 +117,8 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
     // go out as three register stores. Lane by lane through the order, the compiler spills the
     // sums and runs a scalar loop beside the slots' vector work. The same bits either way.
     const bool identity_order = list.kernelOrderIsIdentity();
+    [[maybe_unused]] EntryForceColumns entry_forces;
+    if constexpr (Sample) entry_forces = sample->entryForces();
 
     for (std::size_t b = block_begin; b < block_end; ++b) {
         std::uint32_t own[W];
@@ -241,6 +243,17 @@ void computeBlockForces(const ContactLaw<Cohesion, Damping, Friction>& law,
                     acc.add(VirialPart::Tangential, dx, dy, zeroUnless(contact, fs1),
                             zeroUnless(contact, fs2));
                 acc.contacts += zeroUnless(contact, simd::broadcast(1.0));
+                if (entry_forces.interacting) {
+                    // As FramePair has them: F_c = (F_c / r) r, F_d = -(F_d / r) r.
+                    simd::store(entry_forces.conservative + e, zeroUnless(active, elastic * r));
+                    [[maybe_unused]] VecD fd{};
+                    if constexpr (Damping::enabled) fd = zeroUnless(contact, -(damp * r));
+                    simd::store(entry_forces.dissipative + e, fd);
+                    simd::store(entry_forces.tangential_x + e, zeroUnless(contact, fs1));
+                    simd::store(entry_forces.tangential_y + e, zeroUnless(contact, fs2));
+                    simd::store(entry_forces.interacting + e,
+                                zeroUnless(active, simd::broadcast(1.0)));
+                }
             }
         }
         if (!Sample && identity_order && (b + 1) * W <= n) {

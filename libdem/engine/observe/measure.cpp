@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <utility>
 
 namespace dem {
@@ -193,6 +194,31 @@ std::vector<double> particlePressure(const Particles& p, const ParticleVirials& 
         const double trace = (a.xx[rep] + a.yy[rep]) + (a.xx[att] + a.yy[att]);
         out[i] = trace / (std::numbers::pi * d * d);
     }
+    return out;
+}
+
+std::vector<FramePair> sampledPairs(const Particles& p, const NeighborList& list,
+                                    const ParticleVirials& virials) {
+    if (!virials.recordsEntryForces())
+        throw std::logic_error("sampledPairs: the sample recorded no entry forces");
+    const std::vector<double>& interacting = virials.interacting();
+    if (interacting.size() != list.tableSize())
+        throw std::logic_error("sampledPairs: the sample is not of the present list");
+    std::vector<FramePair> out;
+    for (std::size_t i = 0; i < list.particleCount(); ++i) {
+        const NeighborList::Row r = list.row(i);
+        for (std::uint32_t s = 0; s < r.count; ++s) {
+            const std::uint32_t e = r.entry(s);
+            if (interacting[e] == 0.0) continue;
+            const std::uint32_t j = list.neighbor(e);
+            if (p.id[j] <= p.id[i]) continue; // the (j, i) entry is the exact negation
+            out.push_back({p.id[i], p.id[j], virials.conservative()[e], virials.dissipative()[e],
+                           virials.tangentialX()[e], virials.tangentialY()[e]});
+        }
+    }
+    std::sort(out.begin(), out.end(), [](const FramePair& a, const FramePair& b) {
+        return a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j;
+    });
     return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // What the engine measures at a sample step: the observables of core/observables.hpp from the state
 // and the pair virials, and the per-particle conservative pressure p_i^(c).
+#include "libdem/core/frame_pair.hpp"
 #include "libdem/core/lees_edwards_box.hpp"
 #include "libdem/core/observables.hpp"
 #include "libdem/core/particles.hpp"
@@ -33,5 +34,11 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
 /// p_i^(c) = (1/(pi d_i^2)) sum_j r_ij . F^(c)_ij (paper, "Real-space organization"), positive in
 /// compression; the repulsive and attractive parts of W_i.
 std::vector<double> particlePressure(const Particles& p, const ParticleVirials& virials);
+
+/// The interacting pairs of the last sample that recorded entry forces
+/// (ParticleVirials::recordEntryForces), one per pair with id_i < id_j, ordered by (id_i, id_j).
+/// Call before the next list build: the entries are those of the sample's list.
+std::vector<FramePair> sampledPairs(const Particles& p, const NeighborList& list,
+                                    const ParticleVirials& virials);
 
 } // namespace dem

@@ -294,7 +294,21 @@ void Simulation::setup(bool sample) {
         gatherRecords(particles_, list_, records_);
     evaluate(sample, false);
     stateChanged();
-    if (sample) observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
+    if (sample) {
+        observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
+        takePairs();
+    }
+}
+
+void Simulation::recordPairs(bool on) {
+    virials_.recordEntryForces(on);
+}
+
+void Simulation::takePairs() {
+    if (virials_.recordsEntryForces())
+        pairs_ = sampledPairs(particles_, list_, virials_);
+    else
+        pairs_.reset();
 }
 
 void Simulation::step(bool sample) {
@@ -322,6 +336,7 @@ void Simulation::finishStep(const DriftOutcome& drift, bool sample) {
         kick(particles_, kick_factors_);
         gatherRecords(particles_, list_, records_); // the kicked velocities
         observables_ = measure(particles_, box_, list_, virials_, profile_, by_id_.data());
+        takePairs();
         checkOverlap();
     } else {
         half_kick_pending_ = true;

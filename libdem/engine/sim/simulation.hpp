@@ -15,6 +15,7 @@
 #include "libdem/engine/sim/record_halo.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -96,6 +97,12 @@ public:
 
     /// Observables of the last sampled evaluation.
     const Observables& observables() const { return observables_; }
+    /// Whether sampled evaluations from now on also record the interacting pairs and their forces
+    /// (a frame's pairs); off, the next sample has none.
+    void recordPairs(bool on);
+    /// The interacting pairs of the last sampled evaluation (FramePair), ordered by ids; none
+    /// when it did not record them.
+    const std::optional<std::vector<FramePair>>& pairs() const { return pairs_; }
     /// p_i^(c) of the last sampled evaluation, by storage index (ascending id order).
     std::vector<double> particlePressure() const;
     double kineticEnergyPerParticle() const;
@@ -107,6 +114,8 @@ private:
     void checkFinite() const;
     void checkOverlap() const;
     void evaluate(bool sample, bool update_history);
+    /// After a sampled evaluation: its pairs from the list entries, while the list is current.
+    void takePairs();
     /// The rest of a step after its drift pass: the checks, the list, the forces, and the sample.
     void finishStep(const DriftOutcome& drift, bool sample);
     /// What a run of unsampled steps by a team of threads did: `completed` whole steps, then,
@@ -182,6 +191,7 @@ private:
     ParticleVirials virials_;
     FlowProfile profile_;
     Observables observables_;
+    std::optional<std::vector<FramePair>> pairs_;
 };
 
 /// The largest radius in a particle set.
