@@ -119,6 +119,12 @@ int main(int argc, char** argv) {
         std::cout.precision(std::numeric_limits<double>::max_digits10);
         for (const std::string& path : args.files) {
             const dem::tool::OpenedRun run = dem::tool::openRun(path, args.window);
+            if (network && !run.file.hasPairs()) {
+                const dem::SchemaVersion v = run.file.version();
+                throw std::runtime_error(path + ": has no contact pairs (schema " +
+                                         std::to_string(v.major) + "." + std::to_string(v.minor) +
+                                         " < 1.5); --network needs a file written with them");
+            }
             const auto w = dem::analysis::frameWindow(run.file, run.from, run.to);
             if (w.frames.empty()) {
                 char m[256];
