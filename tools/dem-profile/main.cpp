@@ -125,9 +125,11 @@ int main(int argc, char** argv) {
     const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map& vm) {
         dem::tool::checkRunFileArguments(args);
-        if (!(width > 0.0) || !std::isfinite(width))
-            throw dem::tool::UsageError("--width = " + std::to_string(width) +
-                                        ": must be a positive number of d0");
+        if (!(width > 0.0) || !std::isfinite(width)) {
+            char m[128];
+            std::snprintf(m, sizeof m, "--width = %g: must be a positive number of d0", width);
+            throw dem::tool::UsageError(m);
+        }
         if (vm.count("points") && points < 1)
             throw dem::tool::UsageError("--points = " + std::to_string(points) +
                                         ": must be at least 1");
