@@ -211,3 +211,54 @@ TEST(IntegrationFrozenSample, ReadsSchema14PreparationAndContinuesIt) {
 }
 
 } // namespace
+
+namespace {
+
+const std::string kSample15 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.5.h5";
+
+// Guards: the 1.5 sample's frames (by frame-interval and by frame-strain) carry their pairs, the
+// pairs of the frame at step 80 are what a replay from the checkpoint at step 50 samples there,
+// bit for bit; a 1.4 file has none, and says so.
+TEST(IntegrationFrozenSample, ReadsSchema15FramePairsAsAReplaySamplesThem) {
+    dem::RunFileReader file(kSample15);
+    EXPECT_EQ(file.version().minor, 5);
+    ASSERT_TRUE(file.hasPairs());
+    ASSERT_EQ(file.frameSteps(), (std::vector<std::int64_t>{0, 40, 50, 80, 100, 120, 150}));
+    const dem::Frame stored = file.frame(3);
+    ASSERT_TRUE(stored.pairs.has_value());
+    std::size_t shell = 0;
+    for (const dem::FramePair& p : *stored.pairs)
+        shell += p.normal_conservative <= 0.0;
+    EXPECT_GT(shell, 0u) << "the sample should hold pairs of the attractive shell";
+
+    const dem::Checkpoint from = file.checkpoint(1), to = file.checkpoint(2);
+    ASSERT_EQ(from.step, 50);
+    dem::SimulationSettings settings;
+    settings.skin = to.parameters.skin;
+    dem::LeesEdwardsBox box = to.box;
+    box.setStep(from.step);
+    dem::Simulation sim(from.particles, box, to.parameters.contact, settings);
+    sim.restoreNeighborList(*from.neighbor_list);
+    sim.importHistory(from.contacts);
+    while (sim.stepCount() < 79)
+        sim.step(false);
+    sim.recordPairs(true);
+    sim.step(true);
+    ASSERT_TRUE(sim.pairs().has_value());
+    ASSERT_EQ(sim.pairs()->size(), stored.pairs->size());
+    for (std::size_t k = 0; k < stored.pairs->size(); ++k) {
+        const dem::FramePair &a = (*sim.pairs())[k], &b = (*stored.pairs)[k];
+        ASSERT_EQ(a.id_i, b.id_i) << k;
+        ASSERT_EQ(a.id_j, b.id_j) << k;
+        EXPECT_TRUE(demtest::sameBits(a.normal_conservative, b.normal_conservative)) << k;
+        EXPECT_TRUE(demtest::sameBits(a.normal_dissipative, b.normal_dissipative)) << k;
+        EXPECT_TRUE(demtest::sameBits(a.tangential_x, b.tangential_x)) << k;
+        EXPECT_TRUE(demtest::sameBits(a.tangential_y, b.tangential_y)) << k;
+    }
+
+    dem::RunFileReader older(kSample14);
+    EXPECT_FALSE(older.hasPairs());
+    EXPECT_FALSE(older.frame(0).pairs.has_value());
+}
+
+} // namespace

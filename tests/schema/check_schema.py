@@ -49,15 +49,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_SPEC = os.path.normpath(os.path.join(HERE, "..", "..", "schemas", "run-file.md"))
 
 H5MD_VERSION = [1, 1]
-SCHEMA_VERSION = [1, 4]
+SCHEMA_VERSION = [1, 5]
 LEES_EDWARDS_VERSION = [1, 0]
 
 KINDS = {"group", "dataset", "attribute"}
 TYPES = {"-", "int32", "int64", "float64", "string", "vlstring"}
 PRESENCES = {"always", "prepared", "preparation-checkpointed"}
 DIMS = "TNKME"  # symbolic dimensions; all but N are extendible
-EXTENDIBLE = {"T", "K", "M", "E", "P", "Q"}
-SHAPE_RE = re.compile(r"^\((?:[0-9]+|[TNKMEPQ])(?:,(?:[0-9]+|[TNKMEPQ]))*\)$")
+EXTENDIBLE = {"T", "K", "M", "E", "P", "Q", "R"}
+SHAPE_RE = re.compile(r"^\((?:[0-9]+|[TNKMEPQR])(?:,(?:[0-9]+|[TNKMEPQR]))*\)$")
 PATH_RE = re.compile(r"^`(/[^`]*)`$")
 COLUMNS = ["path", "kind", "type", "shape", "units", "default", "since", "presence", "description"]
 
@@ -254,7 +254,7 @@ def check_schema(f, spec, report):
     dims = {"N": length_of(f, "/particles/all/id"), "K": length_of(f, "/checkpoints/step"),
             "M": length_of(f, "/checkpoints/contact_ids"), "E": length_of(f, "/events/step"),
             "P": length_of(f, "/preparation/checkpoints/step"),
-            "Q": length_of(f, "/preparation/checkpoints/contact_ids")}
+            "Q": length_of(f, "/preparation/checkpoints/contact_ids"), "R": length_of(f, "/pairs/ids")}
     t_ref = {"particles": "/particles/all/position/step", "observables": "/observables/strain/step"}
     t_len = {a: length_of(f, p) for a, p in t_ref.items()}
     for a, p in t_ref.items():  # fall back to any step dataset of the area
@@ -327,9 +327,12 @@ def check_schema(f, spec, report):
                     report(f"{path}: fixed dimension {k} has maxshape {maxshape[k]}, expected {got}")
 
     # (d) versions
-    # A file declares the earliest minor that describes it: 1.3 unless its preparation was
-    # checkpointed (1.4's /preparation).
-    declared = SCHEMA_VERSION if "preparation" in f else [SCHEMA_VERSION[0], 3]
+    # A file declares the earliest minor that describes it: up to 1.4, 1.3 unless its preparation
+    # was checkpointed (1.4's /preparation); from 1.5 every new file stores its frames' pairs.
+    if "pairs" in f:
+        declared = SCHEMA_VERSION
+    else:
+        declared = [SCHEMA_VERSION[0], 4 if "preparation" in f else 3]
     for obj, want in (("/h5md", H5MD_VERSION), ("/h5md/modules/dem2d", declared)):
         v = read_attr(f, obj, "version")
         if v is None or list(np.asarray(v).ravel()) != want:
@@ -390,6 +393,80 @@ def infer_fresh(f):
         return json.loads(ev[-1][4]).get("reason") == "done"
     except (ValueError, AttributeError):
         return False
+
+
+def window_frame_steps(f, target):
+    """1.5's frame-strain frames of a fresh run at one rate: the first step with its strain in
+    [window-start, window-end], and the first step at or past each multiple of frame-strain in it
+    (strain = rate * (dt * step), as the box computes it)."""
+    frame_strain = read_attr(f, "/parameters", "frame-strain", 0.0)
+    if not frame_strain:
+        return set()
+    rate, dt = read_attr(f, "/parameters", "shear-rate"), read_attr(f, "/parameters", "dt")
+    lo, hi = read_attr(f, "/parameters", "window-start"), read_attr(f, "/parameters", "window-end")
+    steps = np.arange(0, target + 1, dtype=np.int64)
+    strain = rate * (dt * steps.astype(np.float64))
+    before = rate * (dt * (steps - 1).astype(np.float64))
+    inside = (strain >= lo) & (strain <= hi)
+    crossed = (before < lo) | (np.floor(strain / frame_strain) != np.floor(before / frame_strain))
+    return {int(s) for s in steps[inside & crossed]}
+
+
+def check_pairs(f, report, tolerance=1e-12):
+    """1.5's /pairs: row ranges contiguous, ids ascending within a frame, and the pair forces sum
+    to each frame's particle forces and torques (the Lees-Edwards minimum image for n_ij)."""
+    if "pairs" not in f:
+        return
+    first, count = f["pairs/first"][()], f["pairs/count"][()]
+    frames = len(f[POSITION + "/step"])
+    if len(first) != frames or len(count) != frames:
+        report(f"/pairs: {len(first)} first and {len(count)} count rows for {frames} frames")
+        return
+    if len(first) and (first[0] != 0 or np.any(first[1:] != first[:-1] + count[:-1])):
+        report("/pairs/first: the frames' row ranges are not contiguous")
+        return
+    ids_all, normal_all, tangential_all = f["pairs/ids"][()], f["pairs/normal"][()], f["pairs/tangential"][()]
+    index = {int(v): k for k, v in enumerate(f[P + "/id"][()])}
+    radius = 0.5 * f[P + "/diameter"][()]
+    for t in range(frames):
+        rows = slice(int(first[t]), int(first[t] + count[t]))
+        ids, normal, tangential = ids_all[rows], normal_all[rows], tangential_all[rows]
+        if np.any(ids[:, 0] >= ids[:, 1]):
+            report(f"/pairs/ids: frame {t} has a pair with id_i >= id_j")
+        keys = ids[:, 0] * (len(index) + 2) + ids[:, 1]
+        if len(keys) > 1 and not np.all(np.diff(keys) > 0):
+            report(f"/pairs/ids: frame {t}'s pairs are not sorted ascending by (id_i, id_j)")
+        edges = f[P + "/box/edges/value"][t]
+        lx, ly, offset = edges[0, 0], edges[1, 1], edges[1, 0]
+        x = f[POSITION + "/value"][t][:, :2]
+        i = np.array([index[int(v)] for v in ids[:, 0]], dtype=np.int64)
+        j = np.array([index[int(v)] for v in ids[:, 1]], dtype=np.int64)
+        d = x[i] - x[j]
+        up, down = d[:, 1] > 0.5 * ly, d[:, 1] < -0.5 * ly
+        d[up, 1] -= ly
+        d[up, 0] -= offset
+        d[down, 1] += ly
+        d[down, 0] += offset
+        d[:, 0] -= lx * np.round(d[:, 0] / lx)
+        n = d / np.hypot(d[:, 0], d[:, 1])[:, None]
+        on_i = (normal[:, 0] + normal[:, 1])[:, None] * n + tangential
+        force = np.zeros_like(x)
+        np.add.at(force, i, on_i)
+        np.add.at(force, j, -on_i)
+        cross = n[:, 0] * tangential[:, 1] - n[:, 1] * tangential[:, 0]
+        torque = np.zeros(len(x))
+        np.add.at(torque, i, -radius[i] * cross)
+        np.add.at(torque, j, -radius[j] * cross)
+        stored_f = f[P + "/force/value"][t][:, :2]
+        stored_t = f[P + "/torque/value"][t]
+        scale_f = max(np.abs(stored_f).max(), 1e-300)
+        scale_t = max(np.abs(stored_t).max(), 1e-300)
+        if np.abs(force - stored_f).max() > tolerance * scale_f:
+            report(f"/pairs: frame {t}'s pair forces sum to particle forces off by "
+                   f"{np.abs(force - stored_f).max():.3g} (largest force {scale_f:.3g})")
+        if np.abs(torque - stored_t).max() > tolerance * scale_t:
+            report(f"/pairs: frame {t}'s tangential forces give torques off by "
+                   f"{np.abs(torque - stored_t).max():.3g} (largest torque {scale_t:.3g})")
 
 
 def check_conventions(f, spec, report, scene_text=None, author=None, fresh=None):
@@ -469,6 +546,7 @@ def check_conventions(f, spec, report, scene_text=None, author=None, fresh=None)
     if fresh and target is not None and frame_interval is not None and "particles" in schedules:
         want = {0, int(target)} | ({s for s in range(0, int(target) + 1, int(frame_interval))}
                                    if frame_interval > 0 else set())
+        want |= window_frame_steps(f, int(target))
         got = [int(s) for s in schedules["particles"]]
         if got != sorted(want):
             report(f"{P}/position/step is {got[:8]}..., expected frames at {sorted(want)[:8]}...")
@@ -959,17 +1037,23 @@ def main():
         with open(os.path.join(work, "tiny.scene"), "w", encoding="utf-8") as f:
             f.write(SCENE)
         # checkpoints at 0, 75 (neither frame nor sample), 150 (sample), 200 (frame)
+        # frame-strain frames at 40, 80 and 120 (strain 0.001, 0.002, 0.003) besides the interval's
         run(check, [sim, "tiny.scene", "--steps", "200", "--sample-interval", "50", "--frame-interval", "100",
+             "--window-start", "0", "--window-end", "0.003", "--frame-strain", "0.001",
              "--checkpoint-interval", "75", "--out", "prepared.h5", "-q"], work, user=CHECK_USER)
         run(check, [export, "prepared.h5", "--format", "lammps-data", "--out", "start.data"], work)
         run(check, [sim, "--from-lammps", "start.data", "--shear-rate", "1e-2", "--steps", "120",
              "--sample-interval", "40", "--frame-interval", "0", "--out", "from-lammps.h5", "-q"], work, user=None)
         # The frozen 1.4 sample: a preparation stopped by SIGTERM, its relaxation checkpoint in
         # /preparation, then finished by --restart (tests/data/make-frozen-sample.sh).
-        sample = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "run-schema-1.4.h5")
+        data = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
+        # The frozen 1.5 sample: frames by interval and by frame-strain, with their pairs.
         targets = [("prepared.h5", os.path.join(work, "prepared.h5"), SCENE, CHECK_USER, True, True),
                    ("from-lammps.h5", os.path.join(work, "from-lammps.h5"), "", "unknown", True, True),
-                   ("run-schema-1.4.h5 (preparation checkpointed)", sample, None, None, False, False)]
+                   ("run-schema-1.4.h5 (preparation checkpointed)", os.path.join(data, "run-schema-1.4.h5"),
+                    None, None, False, False),
+                   ("run-schema-1.5.h5 (frames with pairs)", os.path.join(data, "run-schema-1.5.h5"),
+                    None, None, True, False)]
         print(f"run files in {work}")
 
     for label, path, scene_text, author, fresh, reader in targets:
@@ -977,6 +1061,7 @@ def main():
         with h5py.File(path, "r") as f:
             found = check_schema(f, spec, report)
             check_conventions(f, spec, report, scene_text, author, fresh)
+            check_pairs(f, report)
         if reader:
             if os.path.exists(path + ".partial"):
                 report(f"{path}.partial: left behind by a finished dem-sim")
