@@ -41,6 +41,13 @@ struct Observables {
     std::int64_t max_overlap_id_i = -1, max_overlap_id_j = -1; ///< the pair of the largest fraction
 };
 
+/// Bins of the mean-flow profile V_x(y) of the kinetic stress by default (profile-bins = 0): bins
+/// about 2 d0 wide.
+inline int defaultProfileBins(double ly) {
+    const int bins = static_cast<int>(ly / 2.0); // floor: ly > 0
+    return bins > 1 ? bins : 1;
+}
+
 /// The series that gives each sample's strain (the first of observableNames()).
 inline constexpr const char* kStrainSeries = "strain";
 

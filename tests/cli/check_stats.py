@@ -6,6 +6,10 @@
   those of the Flyvbjerg-Petersen blocking written here again in numpy.
 * --csv gives one row per file with the documented columns; several files give one record each;
   the default window is each run's window-start:window-end.
+* --from-frames on a run whose every sample step is a frame step: the observables recomputed from
+  the frames and their pairs have the means, errors and blocks of the in-run samples, to round-off
+  (relative 1e-12, with a floor of 1e-12 times the pressure for parts that vanish to round-off).
+  A 1.4 file (frames without pairs) is refused with its version named.
 * Bad input: a window without samples names the window and the strain range the file holds; a
   malformed --window is bad usage (exit 2); a .partial working copy and a missing file are refused
   by name; nothing is written.
@@ -122,6 +126,35 @@ def main():
     check(r.returncode == 1 and "nope.h5" in r.stderr, f"a missing file is named: {r.stderr.strip()}")
     r = run([stats])
     check(r.returncode == 2 and "no run file" in r.stderr, "no file is bad usage")
+
+    # Observables from the frames: every sample step a frame step.
+    r = run([sim, "-q", "--N", "256", "--phi", "0.80", "--relax-ke", "1e-5", "--shear-rate", "5e-3",
+             "--attraction", "1e-3", "--strain", "0.5", "--window-start", "0.2", "--window-end", "0.5",
+             "--sample-interval", "200", "--frame-interval", "200", "--frame-strain", "0", "--threads", "1",
+             "--out", "frames.h5"])
+    check.require(r.returncode == 0, "a run with a frame at every sample", r.stderr)
+    samples = json.loads(run([stats, "frames.h5"]).stdout)[0]
+    r = run([stats, "frames.h5", "--from-frames"])
+    check.require(r.returncode == 0, "dem-stats --from-frames runs", r.stderr)
+    frames = json.loads(r.stdout)[0]
+    check(frames["source"] == "frames" and samples["source"] == "samples"
+          and frames["samples"] == samples["samples"] > 50,
+          f"--from-frames pools the {frames['samples']} frames of the window, one per sample")
+    floor = 1e-12 * abs(samples["observables"]["pressure"]["mean"])
+    worst = []
+    for name, a in samples["observables"].items():
+        b = frames["observables"][name]
+        for q in ("mean", "error"):
+            if abs(a[q] - b[q]) > 1e-12 * max(abs(a[q]), abs(b[q])) + floor:
+                worst.append(f"{name} {q}: {a[q]!r} against {b[q]!r}")
+        if a["blocks"] != b["blocks"]:
+            worst.append(f"{name} blocks: {a['blocks']} against {b['blocks']}")
+    check(not worst, f"the {len(samples['observables'])} observables from the frames equal the in-run "
+          f"samples' to round-off {worst[:3]}")
+    sample14 = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "run-schema-1.4.h5")
+    r = run([stats, sample14, "--from-frames"])
+    check(r.returncode == 1 and "schema 1.4" in r.stderr and "no pairs" in r.stderr,
+          f"a 1.4 file is refused for --from-frames: {r.stderr.strip()}")
     return t.finish()
 
 

@@ -33,4 +33,12 @@ OpenedRun openRun(const std::string& path, const std::string& window) {
     return run;
 }
 
+void requirePairs(const OpenedRun& run, const std::string& path, const std::string& what) {
+    if (run.file.hasPairs()) return;
+    const SchemaVersion v = run.file.version();
+    throw std::runtime_error(path + ": its frames have no pairs (schema " +
+                             std::to_string(v.major) + "." + std::to_string(v.minor) +
+                             "; frames carry them from 1.5 on), which " + what + " needs");
+}
+
 } // namespace dem::tool

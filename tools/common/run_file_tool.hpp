@@ -34,5 +34,8 @@ struct OpenedRun {
 /// Refuses, naming the file, a writer's working copy (.partial) and a file whose preparation has
 /// not finished; a malformed window is a UsageError.
 OpenedRun openRun(const std::string& path, const std::string& window);
+/// Refuses a file whose frames carry no pairs (before schema 1.5), naming it, its version and
+/// `what` needs them.
+void requirePairs(const OpenedRun& run, const std::string& path, const std::string& what);
 
 } // namespace dem::tool

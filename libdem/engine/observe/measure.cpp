@@ -16,10 +16,6 @@ int sign(double v) {
 
 } // namespace
 
-int defaultProfileBins(double ly) {
-    return std::max(1, static_cast<int>(std::floor(ly / 2.0)));
-}
-
 Observables measure(const Particles& p, const LeesEdwardsBox& box, const NeighborList& list,
                     const ParticleVirials& virials, const FlowProfile& profile,
                     const std::uint32_t* visit) {

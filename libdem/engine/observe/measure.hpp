@@ -20,9 +20,6 @@ struct FlowProfile {
     int bins = 1; ///< equal-width bins along y; V_x is the mass-weighted mean vx of each bin
 };
 
-/// Number of profile bins a run uses by default: bins about 2 d0 wide.
-int defaultProfileBins(double ly);
-
 /// The observables (core/observables.hpp) from the state after the final half-kick of a sample step
 /// and the virials the pair loop stored at that step. `visit`: the order in which per-particle
 /// terms are summed (storage indices; null: storage order), so that the sums' bits do not depend on

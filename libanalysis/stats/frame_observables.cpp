@@ -1,0 +1,156 @@
+#include "libanalysis/stats/frame_observables.hpp"
+
+#include "libdem/core/lees_edwards_box.hpp"
+#include "libdem/core/particles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace dem::analysis {
+namespace {
+
+int sign(double v) {
+    return (v > 0.0) - (v < 0.0);
+}
+
+} // namespace
+
+Observables frameObservables(const Frame& frame, double strain, int profile_bins) {
+    if (!frame.pairs)
+        throw std::invalid_argument("frame at step " + std::to_string(frame.step) +
+                                    " has no pairs (a file before schema 1.5)");
+    const Particles& p = frame.particles;
+    const std::size_t n = p.size();
+    const double rate = frame.shear_velocity / frame.ly;
+    LeesEdwardsBox box(frame.lx, frame.ly, rate, 1.0);
+    box.setOrigin(frame.xlo, frame.ylo);
+    box.setReference(0, frame.offset, 0.0); // the frame's offset, as the engine had it
+    auto indexOf = [&](std::int64_t id) {
+        const auto it = std::lower_bound(p.id.begin(), p.id.end(), id);
+        if (it == p.id.end() || *it != id)
+            throw std::invalid_argument("a pair names particle id " + std::to_string(id) +
+                                        ", which frame at step " + std::to_string(frame.step) +
+                                        " does not hold");
+        return static_cast<std::size_t>(it - p.id.begin());
+    };
+
+    Observables o;
+    o.strain = strain;
+    // The pair virial W = sum over pairs r_ij (x) F_ij, each pair once.
+    std::size_t contacts = 0;
+    long long sign_sum = 0;
+    auto add = [&o](VirialPart part, double dx, double dy, double fx, double fy) {
+        StressTensor& s = o.part[static_cast<int>(part)];
+        s.xx += dx * fx;
+        s.yy += dy * fy;
+        s.xy += dx * fy;
+        s.yx += dy * fx;
+    };
+    for (const FramePair& e : *frame.pairs) {
+        const std::size_t i = indexOf(e.id_i), j = indexOf(e.id_j);
+        const Separation s = box.separation(p.x[i], p.y[i], p.x[j], p.y[j]);
+        const double r = std::hypot(s.dx, s.dy);
+        const double nx = s.dx / r, ny = s.dy / r;
+        const bool contact = e.normal_conservative > 0.0;
+        add(contact ? VirialPart::Repulsive : VirialPart::Attractive, s.dx, s.dy,
+            e.normal_conservative * nx, e.normal_conservative * ny);
+        add(VirialPart::Dissipative, s.dx, s.dy, e.normal_dissipative * nx,
+            e.normal_dissipative * ny);
+        add(VirialPart::Tangential, s.dx, s.dy, e.tangential_x, e.tangential_y);
+        if (!contact) continue;
+        ++contacts;
+        sign_sum += sign(p.torque[i]) * sign(p.torque[j]);
+        o.max_overlap = std::max(o.max_overlap, p.radius[i] + p.radius[j] - r);
+    }
+    const double inv_area = 1.0 / box.area();
+    for (StressTensor& s : o.part) {
+        s.xx *= -inv_area;
+        s.yy *= -inv_area;
+        s.xy *= -inv_area;
+        s.yx *= -inv_area;
+    }
+
+    // Kinetic stress relative to the mass-weighted mean flow V_x(y) of equal-width bins.
+    const int bins = profile_bins > 0 ? profile_bins : defaultProfileBins(frame.ly);
+    std::vector<double> bin_mass(bins, 0.0), bin_momentum(bins, 0.0);
+    auto binOf = [&](double y) {
+        return std::clamp(static_cast<int>(std::floor((y - frame.ylo) / frame.ly * bins)), 0,
+                          bins - 1);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        bin_mass[binOf(p.y[i])] += p.mass[i];
+        bin_momentum[binOf(p.y[i])] += p.mass[i] * p.vx[i];
+    }
+    double spin_sum = 0.0, torque_sq = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const int b = binOf(p.y[i]);
+        const double dvx = p.vx[i] - bin_momentum[b] / bin_mass[b], dvy = p.vy[i], m = p.mass[i];
+        o.kinetic.xx += m * dvx * dvx;
+        o.kinetic.yy += m * dvy * dvy;
+        o.kinetic.xy += m * dvx * dvy;
+        o.kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+        o.fluctuating_kinetic_energy += 0.5 * m * (dvx * dvx + dvy * dvy);
+        o.rotational_energy += 0.5 * diskInertia(m, p.radius[i]) * p.omega[i] * p.omega[i];
+        spin_sum += p.omega[i];
+        torque_sq += p.torque[i] * p.torque[i];
+    }
+    o.kinetic.xx *= -inv_area;
+    o.kinetic.yy *= -inv_area;
+    o.kinetic.xy *= -inv_area;
+    o.kinetic.yx = o.kinetic.xy;
+    o.total = o.kinetic;
+    for (const StressTensor& s : o.part) {
+        o.total.xx += s.xx;
+        o.total.yy += s.yy;
+        o.total.xy += s.xy;
+        o.total.yx += s.yx;
+    }
+    const double nd = static_cast<double>(n);
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    o.coordination = 2.0 * static_cast<double>(contacts) / nd;
+    o.torque_rms = std::sqrt(torque_sq / nd);
+    o.mean_spin_ratio = rate != 0.0 ? (spin_sum / nd) / (-0.5 * rate) : nan;
+    o.torque_sign_correlation =
+        contacts > 0 ? static_cast<double>(sign_sum) / static_cast<double>(contacts) : nan;
+    return o;
+}
+
+void FrameObservableSeries::prepare(const FrameWindow& window) {
+    values_.assign(observableNames().size(), {});
+    for (auto& v : values_)
+        v.reserve(window.frames.size());
+}
+
+void FrameObservableSeries::frame(const Frame& frame, double strain) {
+    const std::vector<double> v = flatten(frameObservables(frame, strain, profile_bins_));
+    for (std::size_t k = 0; k < v.size(); ++k)
+        values_[k].push_back(v[k]);
+}
+
+WindowStatistics frameWindowStatistics(const RunFileReader& file, double from, double to,
+                                       int profile_bins) {
+    const FrameWindow window = frameWindow(file, from, to);
+    WindowStatistics w;
+    w.from = from;
+    w.to = to;
+    w.samples = window.frames.size();
+    const std::vector<double> strain = file.observable(kStrainSeries);
+    if (!strain.empty()) {
+        w.run_first = strain.front();
+        w.run_last = strain.back();
+    }
+    if (window.frames.empty()) return w;
+    w.first = window.strain.front();
+    w.last = window.strain.back();
+    FrameObservableSeries series(profile_bins);
+    runPass(file, window, series);
+    const std::vector<std::string>& names = observableNames();
+    for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] != kStrainSeries)
+            w.observables.push_back({names[k], blockAverage(series.values()[k])});
+    return w;
+}
+
+} // namespace dem::analysis
