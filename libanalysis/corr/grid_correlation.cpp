@@ -17,6 +17,18 @@ std::size_t wrapIndex(double nearest, std::size_t m) {
     return static_cast<std::size_t>(k);
 }
 
+/// The smallest n' >= n whose prime factors are 2, 3, 5 and 7 alone: sizes FFTW transforms with its
+/// fastest codelets (a size with a large prime factor, as 219 = 3 x 73, costs several times more).
+double fastSize(double n) {
+    for (auto m = static_cast<std::uint64_t>(n);; ++m) {
+        std::uint64_t r = m;
+        for (const std::uint64_t p : {2u, 3u, 5u, 7u})
+            while (r % p == 0)
+                r /= p;
+        if (r == 1) return static_cast<double>(m);
+    }
+}
+
 } // namespace
 
 ShearedGrid ShearedGrid::forBox(double lx, double ly, double cell) {
@@ -24,11 +36,12 @@ ShearedGrid ShearedGrid::forBox(double lx, double ly, double cell) {
         throw std::invalid_argument("the box must have positive finite sides");
     if (!(cell > 0.0 && std::isfinite(cell)))
         throw std::invalid_argument("cell = " + std::to_string(cell) + ": must be positive");
-    const double nx = std::ceil(lx / cell), ny = std::ceil(ly / cell);
-    if (!(nx * ny <= static_cast<double>(std::size_t{1} << 26)))
+    const double cx = std::ceil(lx / cell), cy = std::ceil(ly / cell);
+    if (!(cx * cy <= static_cast<double>(std::size_t{1} << 26)))
         throw std::invalid_argument("cell = " + std::to_string(cell) + ": gives a grid of " +
-                                    std::to_string(nx) + " x " + std::to_string(ny) +
+                                    std::to_string(cx) + " x " + std::to_string(cy) +
                                     " points, more than 2^26");
+    const double nx = fastSize(cx), ny = fastSize(cy);
     ShearedGrid g;
     g.mx = static_cast<std::size_t>(nx);
     g.my = static_cast<std::size_t>(ny);

@@ -21,8 +21,9 @@
 
 namespace dem::analysis {
 
-/// The grid of a box of Lx by Ly: Mx = ceil(Lx / cell), My = ceil(Ly / cell) points, spacing
-/// hx = Lx / Mx <= cell, hy = Ly / My <= cell (lengths in d0). Grid point (a, b), 0 <= a < Mx,
+/// The grid of a box of Lx by Ly: Mx points, the smallest number >= ceil(Lx / cell) with no prime
+/// factor above 7 (FFTW's fast sizes), My likewise, spacing hx = Lx / Mx <= cell,
+/// hy = Ly / My <= cell (lengths in d0). Grid point (a, b), 0 <= a < Mx,
 /// 0 <= b < My, sits at xi = a hx, eta = b hy and is stored at index b Mx + a.
 struct ShearedGrid {
     std::size_t mx = 0, my = 0;

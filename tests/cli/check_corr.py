@@ -35,6 +35,19 @@ DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
 CELL = 0.5
 
 
+def fast_size(n):
+    """The smallest m >= n without a prime factor above 7 (dem-corr's grid sizes)."""
+    m = n
+    while True:
+        r = m
+        for p in (2, 3, 5, 7):
+            while r % p == 0:
+                r //= p
+        if r == 1:
+            return m
+        m += 1
+
+
 def window_frames(f, lo, hi):
     strain = dict(zip(f["observables/strain/step"][()], f["observables/strain/value"][()]))
     steps = f["particles/all/position/step"][()]
@@ -64,7 +77,7 @@ def pair_sums(h5, frames, field, nbins, dr):
         edges = f["particles/all/box/edges/value"][0]
         lx, ly = float(edges[0][0]), float(edges[1][1])
         xlo, ylo = box.attrs["origin_x"], box.attrs["origin_y"]
-        mx, my = math.ceil(lx / CELL), math.ceil(ly / CELL)
+        mx, my = fast_size(math.ceil(lx / CELL)), fast_size(math.ceil(ly / CELL))
         hx, hy = lx / mx, ly / my
         out = {k: np.zeros(nbins) for k in ("gs", "gn", "rs", "rn", "ss", "sn")}
         square, count, max_s = 0.0, 0, 0.0

@@ -110,8 +110,8 @@ TEST(UnitCorrGrid, FftPairSumsEqualTheDirectSumAtEveryGridDisplacement) {
     for (const double offset : {0.0, 1.234, 5.9, -2.2}) {
         const dem::Frame f = randomFrame(60, 7.3, 6.1, offset, 7);
         const ShearedGrid g = ShearedGrid::forBox(f.lx, f.ly, 0.37);
-        ASSERT_EQ(g.mx, 20u);
-        ASSERT_EQ(g.my, 17u);
+        ASSERT_EQ(g.mx, 20u); // ceil(7.3 / 0.37) = 20
+        ASSERT_EQ(g.my, 18u); // ceil(6.1 / 0.37) = 17, a prime: the next size of factors <= 7
         dem::analysis::GridAutocorrelation fft(g);
         for (const CorrelationField field :
              {CorrelationField::Spin, CorrelationField::NonaffineVelocity}) {
