@@ -423,6 +423,7 @@ TEST(UnitCorrNetwork, FirstShellIsTheEnginesTorqueSignCorrelation) {
     sim.setup(false);
     for (int k = 0; k < 40; ++k)
         sim.step(false);
+    sim.recordPairs(true); // the pairs a frame stores (schema 1.5)
     sim.step(true);
     dem::Frame f;
     f.particles = sim.particles();
@@ -441,6 +442,15 @@ TEST(UnitCorrNetwork, FirstShellIsTheEnginesTorqueSignCorrelation) {
     EXPECT_EQ(2.0 * static_cast<double>(shells.pairs[1]) / static_cast<double>(f.particles.size()),
               sim.observables().coordination);
     EXPECT_GT(shells.pairs[5], 0);
+    // The engine's own pairs, as a run file stores them, give the same shells (they add the
+    // attractive shell, which the contacts leave out).
+    dem::Frame stored = f;
+    stored.pairs = sim.pairs();
+    ASSERT_TRUE(stored.pairs.has_value());
+    EXPECT_GT(stored.pairs->size(), f.pairs->size()) << "attractive pairs are stored too";
+    const auto from_engine = dem::analysis::torqueSignShells(stored, 5);
+    EXPECT_EQ(from_engine.pairs, shells.pairs);
+    EXPECT_EQ(from_engine.sign_sum, shells.sign_sum);
 }
 
 } // namespace
