@@ -5,6 +5,7 @@
 #include "libdem/format/run_file_reader.hpp"
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace dem::analysis {
@@ -25,6 +26,27 @@ public:
     virtual void prepare(const FrameWindow& window) = 0;
     virtual void frame(const Frame& frame, double strain) = 0;
     virtual void conclude() = 0;
+};
+
+/// Several passes over the same frames, each frame read once and handed to each in turn.
+class PassGroup : public FramePass {
+public:
+    explicit PassGroup(std::vector<FramePass*> passes) : passes_(std::move(passes)) {}
+    void prepare(const FrameWindow& window) override {
+        for (FramePass* p : passes_)
+            p->prepare(window);
+    }
+    void frame(const Frame& frame, double strain) override {
+        for (FramePass* p : passes_)
+            p->frame(frame, strain);
+    }
+    void conclude() override {
+        for (FramePass* p : passes_)
+            p->conclude();
+    }
+
+private:
+    std::vector<FramePass*> passes_;
 };
 
 /// Runs `pass` over the frames of `window`.

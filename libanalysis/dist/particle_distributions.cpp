@@ -67,9 +67,18 @@ void ParticleDistributions::frame(const Frame& f, double) {
     const double p_rms = std::sqrt(p2 / static_cast<double>(n));
     const double t_rms = std::sqrt(t2 / static_cast<double>(n));
     for (std::size_t i = 0; i < n; ++i) {
-        if (p_rms > 0.0) pressure_.add(f.pressure[i] / p_rms);
-        if (t_rms > 0.0) torque_.add(p.torque[i] / t_rms);
+        const bool known = p.type[i] == 1 || p.type[i] == 2;
+        OfSpecies& mine = by_species_[slot(p.type[i])];
+        if (p_rms > 0.0) {
+            pressure_.add(f.pressure[i] / p_rms);
+            if (known) mine.p.add(f.pressure[i] / p_rms);
+        }
+        if (t_rms > 0.0) {
+            torque_.add(p.torque[i] / t_rms);
+            if (known) mine.t.add(p.torque[i] / t_rms);
+        }
         spin_.add(std::fabs(p.omega[i]) / half_rate_);
+        if (known) mine.w.add(std::fabs(p.omega[i]) / half_rate_);
     }
     ++frames_;
     particles_ = n;

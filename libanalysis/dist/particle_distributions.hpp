@@ -45,10 +45,21 @@ public:
     const Histogram& pressure() const { return pressure_; }
     const Histogram& torque() const { return torque_; }
     const Histogram& spin() const { return spin_; }
+    /// The same for the particles of species 1 (small) or 2 (large) alone, normalised by the rms
+    /// over all particles of the frame (so the two together make the whole).
+    const Histogram& pressureOfSpecies(int species) const { return by_species_[slot(species)].p; }
+    const Histogram& torqueOfSpecies(int species) const { return by_species_[slot(species)].t; }
+    const Histogram& spinOfSpecies(int species) const { return by_species_[slot(species)].w; }
     std::size_t frames() const { return frames_; }
     std::size_t particles() const { return particles_; } ///< of each frame
 
 private:
+    static std::size_t slot(int species) { return species == 2 ? 1 : 0; }
+    struct OfSpecies {
+        Histogram p{-kRange, kRange, kBins}, t{-kRange, kRange, kBins},
+            w{0.0, kSpinRange, kSpinBins};
+    };
+    OfSpecies by_species_[2];
     double half_rate_ = 0.0;
     Histogram pressure_{-kRange, kRange, kBins};
     Histogram torque_{-kRange, kRange, kBins};
