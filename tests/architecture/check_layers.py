@@ -31,6 +31,9 @@ LAYERS = {
     "tools/dem-log": [CORE, FORMAT],
     "tools/dem-stats": [CORE, FORMAT, ANALYSIS],
     "tools/dem-dist": [CORE, FORMAT, ANALYSIS],
+    "tools/dem-profile": [CORE, FORMAT, ANALYSIS],
+    "tools/dem-corr": [CORE, FORMAT, ANALYSIS],
+    "tools/dem-sim": [CORE, FORMAT, ENGINE, PROTOCOL, ANALYSIS],  # the one program of every layer
     "tools/common": [CORE, FORMAT],  # the front end, and the file tools' opening of run files
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"((?:libdem|libanalysis)/[^"]+)"', re.M)
@@ -95,10 +98,13 @@ def main():
                 if here and not any(inc.startswith(p + "/") for p in LAYERS[here]):
                     upward.append(f"{path} -> {inc}")
     check(not upward, f"no file includes a layer above its own (found: {upward[:5]})")
+    unlisted = sorted({os.path.dirname(p) for top in ("libdem", "libanalysis", "tools")
+                       for p in sources(source, top) if part_of(p) is None})
+    check(not unlisted, f"every folder of sources has its layer rules (unlisted: {unlisted})")
     found = cycles(edges)
     check(not found, f"no folders include each other (cycles: {found})")
     if args.no_build:
-        return check.finish("the include rules hold")
+        return t.finish()
 
     # The format alone: configure and build without the engine.
     alone = os.path.join(work, "format-only")
@@ -113,7 +119,7 @@ def main():
     check(compiled and not engine, f"it compiles no engine, protocol or dem-sim source ({engine[:3]})")
     flags = [c["file"] for c in commands if "-march=native" in c["command"] or "openmp" in c["command"]]
     check(not flags, f"nothing in it is compiled with -march=native or OpenMP ({flags[:3]})")
-    for tool in ("dem-export", "dem-log", "dem-stats", "dem-dist"):
+    for tool in ("dem-export", "dem-log", "dem-stats", "dem-dist", "dem-profile", "dem-corr"):
         exe = os.path.join(alone, "tools", tool)
         ldd = run(["ldd", exe])
         check(os.path.exists(exe) and "gomp" not in ldd.stdout, f"its {tool} links no OpenMP runtime")
