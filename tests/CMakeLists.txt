@@ -83,6 +83,9 @@ add_test(NAME dem_profile
 add_test(NAME dem_corr
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_corr.py ${PROJECT_BINARY_DIR}
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/dem-corr)
+add_test(NAME readme_first_command
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_command.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/readme-first-command)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 
@@ -96,6 +99,7 @@ add_test(NAME portable_build_matches_native
 set(dem_system_tests lammps_crosscheck cli_checks restart_and_crash_safety reader_mutation_fuzz
     interop_h5py_mdanalysis portable_build_matches_native parameter_table json_outputs
     layers_and_format_alone threads_and_values signals_at_every_phase dem_stats dem_dist
+    readme_first_command
     dem_profile dem_corr)
 if(TEST schema_conformance)
   list(APPEND dem_system_tests schema_conformance)

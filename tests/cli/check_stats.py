@@ -10,6 +10,9 @@
   the frames and their pairs have the means, errors and blocks of the in-run samples, to round-off
   (relative 1e-12, with a floor of 1e-12 times the pressure for parts that vanish to round-off).
   A 1.4 file (frames without pairs) is refused with its version named.
+* --out FILE (the analysis tools' shared option) writes what standard output would get; the same
+  command again leaves the file as it is (exit 0, "up to date"); one that would write other
+  contents is refused and the file is kept.
 * Bad input: a window without samples names the window and the strain range the file holds; a
   malformed --window is bad usage (exit 2); a .partial working copy and a missing file are refused
   by name; nothing is written.
@@ -126,6 +129,19 @@ def main():
     check(r.returncode == 1 and "nope.h5" in r.stderr, f"a missing file is named: {r.stderr.strip()}")
     r = run([stats])
     check(r.returncode == 2 and "no run file" in r.stderr, "no file is bad usage")
+
+    # --out: written once, repeated as a no-op, never replaced by other contents.
+    r = run([stats, "a.h5", "--out", "stats.json"])
+    text = open("stats.json").read() if os.path.exists("stats.json") else ""
+    check(r.returncode == 0 and text == run([stats, "a.h5"]).stdout and r.stdout == "",
+          "--out writes what standard output gets, and nothing to standard output")
+    r = run([stats, "a.h5", "--out", "stats.json"])
+    check(r.returncode == 0 and "up to date" in r.stderr and open("stats.json").read() == text,
+          f"the same command again leaves the file as it is: {r.stderr.strip()}")
+    r = run([stats, "a.h5", "--window", "0.5:1", "--out", "stats.json"])
+    check(r.returncode == 1 and "refusing to overwrite" in r.stderr and open("stats.json").read() == text
+          and not os.path.exists("stats.json.partial"),
+          f"other contents are refused and the file is kept: {r.stderr.strip()}")
 
     # Observables from the frames: every sample step a frame step.
     r = run([sim, "-q", "--N", "256", "--phi", "0.80", "--relax-ke", "1e-5", "--shear-rate", "5e-3",

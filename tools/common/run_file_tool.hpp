@@ -7,6 +7,7 @@
 #include "libdem/format/run_file_reader.hpp"
 
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,9 +18,30 @@ struct RunFileArguments {
     std::vector<std::string> files;
     std::string window;
     bool csv = false;
+    std::string out; ///< --out FILE; empty: standard output
 };
-/// Adds the positional run files, --window START:END and --csv (`csv_help` says what it gives).
+/// Adds the positional run files, --window START:END, --csv (`csv_help` says what it gives) and
+/// --out FILE.
 void addRunFileOptions(Tool& tool, RunFileArguments& args, const std::string& csv_help);
+
+/// Where a tool's output goes: standard output, or with --out the file, written only when the tool
+/// has finished (commit()). An existing file is never replaced: one with the very bytes the tool
+/// would write is left as it is (a repeated command is a no-op), any other refuses the output.
+/// While it lives, std::cout writes into its buffer; an exception before commit() writes nothing.
+class Output {
+public:
+    explicit Output(std::string path);
+    ~Output();
+    Output(const Output&) = delete;
+    Output& operator=(const Output&) = delete;
+    /// Throws std::runtime_error naming the file when it exists with other contents.
+    void commit();
+
+private:
+    std::string path_;
+    std::ostringstream buffer_;
+    std::streambuf* saved_ = nullptr;
+};
 
 /// UsageError without a run file or with a malformed --window, before any file is read.
 void checkRunFileArguments(const RunFileArguments& args);

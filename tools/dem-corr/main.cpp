@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
         "network edges: every interacting pair (r < l_c), not only contacts (r < d_ij)");
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
         dem::tool::checkRunFileArguments(args);
+        dem::tool::Output output(args.out);
         const auto field = dem::analysis::correlationFieldNamed(field_name);
         if (!field)
             throw dem::tool::UsageError((field_name.empty()
@@ -214,6 +215,7 @@ int main(int argc, char** argv) {
         }
         if (!csv)
             std::cout << records.dump(1, ' ', false, dem::Json::error_handler_t::replace) << "\n";
+        output.commit();
         return 0;
     });
 }

@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
     const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
         dem::tool::checkRunFileArguments(args);
+        dem::tool::Output output(args.out);
         dem::Json records = dem::Json::array();
         if (csv) std::cout << "file,quantity,x,value\n";
         std::cout.precision(std::numeric_limits<double>::max_digits10);
@@ -196,6 +197,7 @@ int main(int argc, char** argv) {
         }
         if (!csv)
             std::cout << records.dump(1, ' ', false, dem::Json::error_handler_t::replace) << "\n";
+        output.commit();
         return 0;
     });
 }

@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
     const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map& vm) {
         dem::tool::checkRunFileArguments(args);
+        dem::tool::Output output(args.out);
         if (!(width > 0.0) || !std::isfinite(width)) {
             char m[128];
             std::snprintf(m, sizeof m, "--width = %g: must be a positive number of d0", width);
@@ -230,6 +231,7 @@ int main(int argc, char** argv) {
         }
         if (!csv)
             std::cout << records.dump(1, ' ', false, dem::Json::error_handler_t::replace) << "\n";
+        output.commit();
         return 0;
     });
 }

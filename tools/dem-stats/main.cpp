@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     const bool& csv = args.csv;
     return dem::tool::run(t, argc, argv, [&](po::variables_map&) {
         dem::tool::checkRunFileArguments(args);
+        dem::tool::Output output(args.out);
         dem::Json records = dem::Json::array();
         std::vector<dem::analysis::WindowStatistics> all;
         std::vector<dem::RunParameters> parameters;
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
                               << o.estimate.blocks;
                 std::cout << '\n';
             }
+            output.commit();
             return 0;
         }
         for (std::size_t k = 0; k < all.size(); ++k) {
@@ -98,6 +100,7 @@ int main(int argc, char** argv) {
                                {"observables", obs}});
         }
         std::cout << records.dump(2, ' ', false, dem::Json::error_handler_t::replace) << "\n";
+        output.commit();
         return 0;
     });
 }
