@@ -2,7 +2,7 @@
 # FFTW (Debian libfftw3-dev) for the spatial correlations of corr/.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-add_library(dem_analysis export/frame_table.cpp stats/block_average.cpp
+add_library(dem_analysis export/frame_table.cpp export/lammps_dump.cpp stats/block_average.cpp
                          stats/window_statistics.cpp stats/frame_observables.cpp frame_pass.cpp
                          dist/particle_distributions.cpp dist/contact_distributions.cpp
                          corr/grid_correlation.cpp corr/network_correlation.cpp
