@@ -30,6 +30,8 @@ ALLOWED = {
     ("threads", "libdem/format/run_file_writer.cpp"): "the schema's attribute /parameters@threads",
     ("out", "tools/dem-sim/main.cpp"): "whether --out was given (a branch goes to a new file)",
     ("out", "tools/dem-export/main.cpp"): "dem-export's own --out option",
+    ("out", "tools/common/run_file_tool.cpp"): "the analysis tools' own --out option",
+    ("mu", "tools/dem-dist/main.cpp"): "the output field mu (the friction coefficient the run used)",
     ("phi", "tools/dem-profile/main.cpp"): "the output field phi(y), the local packing fraction",
 }
 
