@@ -33,6 +33,8 @@ foreach(layer unit integration)
   set_tests_properties(${layer}_suites_are_named_by_layer PROPERTIES
                        FAIL_REGULAR_EXPRESSION "\n[A-Za-z_][A-Za-z0-9_]*\\.\n" LABELS unit)
 endforeach()
+# dem-render's drawing (tools/dem-render: colour maps, images, layout) for its unit suites.
+target_link_libraries(dem-unit-tests PRIVATE dem_render)
 
 # Interoperability and cross-checks that drive the installed tools (system Python: numpy, h5py).
 set(DEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy and h5py (Debian packages)")
@@ -89,6 +91,8 @@ add_test(NAME dem_collect
 add_test(NAME readme_first_command
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_command.py ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/readme-first-command)
+# The README's scene runs two threads: alone, not beside another test on a 2-core machine.
+set_tests_properties(readme_first_command PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 
