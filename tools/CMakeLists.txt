@@ -28,3 +28,12 @@ if(DEM_ENGINE)
   target_link_libraries(dem-sim PRIVATE dem_tool dem_protocol dem_analysis)
 endif()
 
+# Snapshots: the drawing (colour maps, images, layout; cairo) as a library the unit tests link,
+# and the program.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(dem_render STATIC dem-render/colormap.cpp dem-render/render.cpp)
+target_include_directories(dem_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dem_render PUBLIC dem_format PkgConfig::CAIRO)
+add_executable(dem-render dem-render/main.cpp)
+target_link_libraries(dem-render PRIVATE dem_run_file_tool dem_render)

@@ -34,6 +34,7 @@ LAYERS = {
     "tools/dem-profile": [CORE, FORMAT, ANALYSIS],
     "tools/dem-corr": [CORE, FORMAT, ANALYSIS],
     "tools/dem-collect": [CORE, FORMAT, ANALYSIS],
+    "tools/dem-render": [CORE, FORMAT],  # the drawing (cairo) and the program: no analysis, no engine
     "tools/dem-sim": [CORE, FORMAT, ENGINE, PROTOCOL, ANALYSIS],  # the one program of every layer
     "tools/common": [CORE, FORMAT],  # the front end, and the file tools' opening of run files
 }
@@ -120,7 +121,8 @@ def main():
     check(compiled and not engine, f"it compiles no engine, protocol or dem-sim source ({engine[:3]})")
     flags = [c["file"] for c in commands if "-march=native" in c["command"] or "openmp" in c["command"]]
     check(not flags, f"nothing in it is compiled with -march=native or OpenMP ({flags[:3]})")
-    for tool in ("dem-export", "dem-log", "dem-stats", "dem-dist", "dem-profile", "dem-corr", "dem-collect"):
+    for tool in ("dem-export", "dem-log", "dem-stats", "dem-dist", "dem-profile", "dem-corr", "dem-collect",
+                 "dem-render"):
         exe = os.path.join(alone, "tools", tool)
         ldd = run(["ldd", exe])
         check(os.path.exists(exe) and "gomp" not in ldd.stdout, f"its {tool} links no OpenMP runtime")
