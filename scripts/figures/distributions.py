@@ -86,7 +86,7 @@ def body():
     pa.legend(fontsize=6)
     sa.legend(fontsize=6)
     fig.tight_layout()
-    ft.save(fig, args.out, args.force)
+    ft.save(fig, args.out, args.force, args.dpi)
     return 0
 
 

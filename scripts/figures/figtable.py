@@ -47,6 +47,7 @@ def arguments(doc, name, table_help="the CSV table dem-collect wrote"):
     ap.add_argument("--out", metavar="BASE", default=name,
                     help=f"write BASE.png and BASE.pdf (default: {name})")
     ap.add_argument("--force", action="store_true", help="replace existing outputs")
+    ap.add_argument("--dpi", type=float, default=100, help="the PNG's resolution (default 100)")
     ap.add_argument("--allow-mixed-N", dest="allow_mixed_n", action="store_true",
                     help="draw one curve through runs of different N (default: refuse)")
     return ap
@@ -191,13 +192,13 @@ def check_outputs(base, force):
     return paths
 
 
-def save(fig, base, force):
-    """BASE.png (100 dpi) and BASE.pdf, each written to a working copy and renamed, so that a
-    failure leaves no half file under the name."""
+def save(fig, base, force, dpi=100):
+    """BASE.png (`dpi` dots per inch) and BASE.pdf, each written to a working copy and renamed,
+    so that a failure leaves no half file under the name."""
     png, pdf = check_outputs(base, force)
     for path, fmt in ((png, "png"), (pdf, "pdf")):
         work = path + ".partial"
-        fig.savefig(work, format=fmt, dpi=100, bbox_inches="tight")
+        fig.savefig(work, format=fmt, dpi=dpi, bbox_inches="tight")
         os.replace(work, path)
     plt.close(fig)
     print(f"wrote {png} and {pdf}", file=sys.stderr)

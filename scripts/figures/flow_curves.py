@@ -36,7 +36,7 @@ def body():
         ax.set_ylabel(ft.STRESS_LABEL)
         ax.legend(fontsize=7)
     fig.tight_layout()
-    ft.save(fig, args.out, args.force)
+    ft.save(fig, args.out, args.force, args.dpi)
     return 0
 
 

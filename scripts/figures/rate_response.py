@@ -54,9 +54,9 @@ def body():
                 ax.set_xlabel(ft.RATE_LABEL)
             if j == 0:
                 ax.set_ylabel(label)
-    axes[0].legend(fontsize=6)
+    axes[0].legend(fontsize=7)
     fig.tight_layout()
-    ft.save(fig, args.out, args.force)
+    ft.save(fig, args.out, args.force, args.dpi)
     return 0
 
 

@@ -28,7 +28,7 @@ def body():
     by_curve = ft.curves(rows, ("phi", "attraction"), args.allow_mixed_n)
     phis = sorted({p for p, _ in by_curve})
     strengths = sorted({a for _, a in by_curve})
-    fig, axes = ft.grid(len(phis) * len(strengths), len(strengths), sharex=True)
+    fig, axes = ft.grid(len(phis) * len(strengths), len(strengths))
     for k, ((phi, a), members) in enumerate(
             (key, by_curve.get(key)) for key in [(p, a) for p in phis for a in strengths]):
         ax = axes[k]
@@ -43,9 +43,12 @@ def body():
         ax.set_yscale("log")
         ax.set_xlabel(ft.RATE_LABEL)
         ax.set_ylabel(r"stress [$k_n$]")
-        ax.legend(fontsize=7, title="open: negative", title_fontsize=6)
-    fig.tight_layout()
-    ft.save(fig, args.out, args.force)
+    # One legend for all panels, above them (inside, it would cover points).
+    handles = max((ax.get_legend_handles_labels() for ax in axes), key=lambda h: len(h[0]))
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fig.legend(*handles, loc="upper center", ncol=3, fontsize=8, frameon=False,
+               title="open symbols: negative values, by magnitude", title_fontsize=8)
+    ft.save(fig, args.out, args.force, args.dpi)
     return 0
 
 
