@@ -33,6 +33,13 @@ ALLOWED = {
     ("out", "tools/common/run_file_tool.cpp"): "the analysis tools' own --out option",
     ("mu", "tools/dem-dist/main.cpp"): "the output field mu (the friction coefficient the run used)",
     ("phi", "tools/dem-profile/main.cpp"): "the output field phi(y), the local packing fraction",
+    ("phi", "tools/dem-collect/main.cpp"): "the table's row key, the columns the figure scripts group runs by",
+    ("attraction", "tools/dem-collect/main.cpp"): "the table's row key, the columns the figure scripts group runs by",
+    ("shear-rate", "tools/dem-collect/main.cpp"): "the table's row key, the columns the figure scripts group runs by",
+    ("N", "tools/dem-collect/main.cpp"): "the table's row key, the columns the figure scripts group runs by",
+    ("seed", "tools/dem-collect/main.cpp"): "keys in which the runs of one model may differ (replicas, placements)",
+    ("from-lammps", "tools/dem-collect/main.cpp"): "keys in which the runs of one model may differ (replicas, placements)",
+    ("out", "tools/dem-collect/main.cpp"): "dem-collect's own --out option",
 }
 
 
