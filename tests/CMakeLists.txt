@@ -88,6 +88,9 @@ add_test(NAME dem_corr
 add_test(NAME dem_collect
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_collect.py ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/dem-collect)
+add_test(NAME dem_render
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_render.py ${PROJECT_BINARY_DIR}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/dem-render)
 add_test(NAME readme_first_command
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_readme_command.py ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/readme-first-command)
@@ -107,7 +110,7 @@ set(dem_system_tests lammps_crosscheck cli_checks restart_and_crash_safety reade
     interop_h5py_mdanalysis portable_build_matches_native parameter_table json_outputs
     layers_and_format_alone threads_and_values signals_at_every_phase dem_stats dem_dist
     readme_first_command
-    dem_profile dem_corr dem_collect)
+    dem_profile dem_corr dem_collect dem_render)
 if(TEST schema_conformance)
   list(APPEND dem_system_tests schema_conformance)
 endif()

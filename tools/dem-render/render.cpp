@@ -354,7 +354,10 @@ void drawPanel(cairo_t* cr, const Panel& panel, const PageTransform& t) {
     cairo_clip(cr);
     cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
     cairo_paint(cr);
-    cairo_set_line_width(cr, std::max(0.35, 0.03 * t.scale));
+    // Each disk is its outline colour at r + w/2 under its field colour at r - w/2: an outline
+    // of width w centred on the rim, as a stroke would draw it, for two fills (a stroke costs
+    // cairo several times a fill).
+    const double w = std::max(0.35, 0.03 * t.scale);
     std::vector<Shift> shifts;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double r = p.radius[i];
@@ -363,12 +366,14 @@ void drawPanel(cairo_t* cr, const Panel& panel, const PageTransform& t) {
         const Rgb c =
             colourOf(panel.scale, scaledValue(panel.scale.field, frame, i, panel.scale.divisor));
         for (const Shift& d : shifts) {
+            const double cx = t.x(p.x[i] + d.dx), cy = t.y(p.y[i] + d.dy);
             cairo_new_path(cr);
-            cairo_arc(cr, t.x(p.x[i] + d.dx), t.y(p.y[i] + d.dy), r * t.scale, 0.0, kTau);
-            setColour(cr, c);
-            cairo_fill_preserve(cr);
+            cairo_arc(cr, cx, cy, r * t.scale + 0.5 * w, 0.0, kTau);
             setColour(cr, kOutline);
-            cairo_stroke(cr);
+            cairo_fill(cr);
+            cairo_arc(cr, cx, cy, std::max(0.0, r * t.scale - 0.5 * w), 0.0, kTau);
+            setColour(cr, c);
+            cairo_fill(cr);
         }
     }
     if (panel.contacts && frame.pairs) drawContacts(cr, frame, t);
