@@ -96,6 +96,9 @@ add_test(NAME readme_first_command
                  ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/readme-first-command)
 # The README's scene runs two threads: alone, not beside another test on a 2-core machine.
 set_tests_properties(readme_first_command PROPERTIES RUN_SERIAL TRUE)
+add_test(NAME shear_start
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_shear_start.py ${PROJECT_BINARY_DIR}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/shear-start)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 
@@ -109,7 +112,7 @@ add_test(NAME portable_build_matches_native
 set(dem_system_tests lammps_crosscheck cli_checks restart_and_crash_safety reader_mutation_fuzz
     interop_h5py_mdanalysis portable_build_matches_native parameter_table json_outputs
     layers_and_format_alone threads_and_values signals_at_every_phase dem_stats dem_dist
-    readme_first_command
+    readme_first_command shear_start
     dem_profile dem_corr dem_collect dem_render)
 if(TEST schema_conformance)
   list(APPEND dem_system_tests schema_conformance)

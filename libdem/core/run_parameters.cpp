@@ -112,6 +112,8 @@ void RunParameters::validate() const {
     if (seed > static_cast<std::uint64_t>(INT64_MAX))
         bad("seed", static_cast<double>(seed), "must be < 2^63");
     if (out.empty()) throw std::invalid_argument("out = : must name an output file");
+    if (shear_start != "rest" && shear_start != "affine")
+        throw std::invalid_argument("shear-start = " + shear_start + ": must be rest or affine");
     if (from_lammps.find_first_of("#\n\r") != std::string::npos)
         throw std::invalid_argument("from-lammps = " + from_lammps +
                                     ": must not hold '#' or a line break (the run's parameter "
@@ -220,6 +222,12 @@ const std::vector<ParameterSpec>& parameterTable() {
             "shear-rate", "1e-4", "sqrt(kn/m0)",
             "imposed shear rate (flow along x, gradient along y)", kRecorded, kStored,
             [](RunParameters & p) -> auto& { return p.shear_rate; }),
+        key<S>(
+            "shear-start", "rest", "-",
+            "velocities at step 0: rest (the prepared packing at rest; a LAMMPS data file's "
+            "velocities and spins as given) or affine (v_x = rate (y - y_c) about the centre of "
+            "mass, omega = -rate/2)",
+            kFixed, kStored, [](RunParameters & p) -> auto& { return p.shear_start; }),
         key<double>(
             "strain", "10", "-", "target accumulated strain of the shear run", kFree, kStored,
             [](RunParameters & p) -> auto& { return p.strain; }),

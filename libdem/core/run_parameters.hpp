@@ -36,6 +36,9 @@ struct RunParameters {
     ContactParameters contact;
     // shear protocol and integration
     double shear_rate;
+    /// How shear starts at step 0: "rest" (the prepared packing at rest, or a LAMMPS data file's
+    /// velocities and spins as given) or "affine" (v = (rate (y - y_c), 0), omega = -rate/2).
+    std::string shear_start;
     double strain;      ///< target accumulated strain of the shear run
     std::int64_t steps; ///< target shear steps; -1: derived from strain
     double dt;

@@ -6,12 +6,13 @@ namespace dem {
 
 inline constexpr int kSchemaMajor = 1;
 /// The newest minor this code reads and writes.
-inline constexpr int kSchemaMinor = 5;
+inline constexpr int kSchemaMinor = 6;
 /// A file declares the earliest minor whose layout describes it (as HDF5 writes the earliest
-/// format that can express an object). Every file this code starts stores its frames' pairs,
-/// which 1.5 added; a file of an older minor continued by a restart keeps its minor and layout.
-inline constexpr int kRunMinor = 5;
-inline constexpr int kPreparationMinor = 5;
+/// format that can express an object). Every file this code starts stores its frames' pairs
+/// (1.5) and /parameters@shear-start (1.6); a file of an older minor continued by a restart keeps
+/// its minor and layout.
+inline constexpr int kRunMinor = 6;
+inline constexpr int kPreparationMinor = 6;
 /// The first minor whose frames carry their interacting pairs (/pairs).
 inline constexpr int kPairsMinor = 5;
 /// The H5MD particle group every frame element lives under.

@@ -97,14 +97,30 @@ void shearFromPrepared(const Relaxation& relaxation, std::optional<RunFileWriter
     startShear(sim, *writer, params, hooks, report);
 }
 
+void setAffineFlow(Particles& p, double rate) {
+    double mass = 0.0, moment = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        mass += p.mass[i];
+        moment += p.mass[i] * p.y[i];
+    }
+    const double y_c = moment / mass;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        p.vx[i] = rate * (p.y[i] - y_c);
+        p.vy[i] = 0.0;
+        p.omega[i] = -0.5 * rate;
+    }
+}
+
 void startShear(Simulation& sim, RunFileWriter& writer, const RunParameters& params,
                 const RunHooks& hooks, RunReport& report) {
     const auto shear_start = Clock::now();
+    if (params.shear_start == "affine") setAffineFlow(sim.particles(), sim.box().shearRate());
     sim.recordPairs(true);
     sim.setup(true);
     ShearLoop loop(sim, writer, params, hooks, report);
     loop.record(true);
-    writer.appendEvent(0, 0.0, "shear-started", Json{{"shear_rate", params.shear_rate}});
+    writer.appendEvent(0, 0.0, "shear-started",
+                       Json{{"shear_rate", params.shear_rate}, {"start", params.shear_start}});
     loop.checkpoint();
     writer.commit();
     report.setup_wall_seconds = secondsSince(shear_start);

@@ -29,8 +29,15 @@ void shearFromPrepared(const Relaxation& relaxation, std::optional<RunFileWriter
                        const RunParameters& params, const RunFileMetadata& meta,
                        const RunHooks& hooks, RunReport& report);
 
-/// The shear run's start on `writer`, whose file holds the run's layout: set-up forces, the
-/// frame, event and checkpoint of step 0 (committed), then the steps to the target.
+/// The affine start (shear-start = affine): every disk gets the mean flow the Lees-Edwards images
+/// impose, v_x = rate (y - y_c), v_y = 0, and the spin of that flow, omega = -rate/2 (clockwise
+/// for rate > 0), with y_c = sum m_i y_i / sum m_i (sums in storage order), so that the total
+/// momentum is zero to rounding. Units: d0, sqrt(m0/kn).
+void setAffineFlow(Particles& p, double rate);
+
+/// The shear run's start on `writer`, whose file holds the run's layout: the start's velocities
+/// (shear-start), set-up forces, the frame, event and checkpoint of step 0 (committed), then the
+/// steps to the target.
 void startShear(Simulation& sim, RunFileWriter& writer, const RunParameters& params,
                 const RunHooks& hooks, RunReport& report);
 

@@ -16,11 +16,16 @@
 #     sleep 0.3; kill -TERM $!; wait $!; dem-sim --restart OUT --steps 150 -q --threads 1
 #   run-schema-1.5.h5: dem2d 0.1.0 with each frame's pairs, schema 1.5 (frames by frame-interval at
 #                      0, 50, 100, 150 and by frame-strain at 40, 80, 120; attraction and friction,
-#                      so /pairs holds contacts and shell pairs)
+#                      so /pairs holds contacts and shell pairs):
+#     dem-sim --N 64 --phi 0.8 --attraction 1e-3 --shear-rate 1e-2 --steps 150 --relax-ke 1e-4 \
+#       --sample-interval 25 --frame-interval 50 --checkpoint-interval 50 --window-start 0 \
+#       --window-end 0.003 --frame-strain 0.001 --threads 1 --out OUT -q
+#   run-schema-1.6.h5: dem2d 0.1.0 with the shear-start key, schema 1.6 (the 1.5 sample's command
+#                      with shear-start = affine: frame 0 holds the affine flow)
 set -euo pipefail
 B=${1:?usage: make-frozen-sample.sh BUILD_DIR}
-out=run-schema-1.5.h5
+out=run-schema-1.6.h5
 "$B/tools/dem-sim" --N 64 --phi 0.8 --attraction 1e-3 --shear-rate 1e-2 --steps 150 --relax-ke 1e-4 \
   --sample-interval 25 --frame-interval 50 --checkpoint-interval 50 --window-start 0 \
-  --window-end 0.003 --frame-strain 0.001 --threads 1 --out "$out" -q
-h5ls "$out/pairs/ids" # fails unless the frames carry their pairs
+  --window-end 0.003 --frame-strain 0.001 --shear-start affine --threads 1 --out "$out" -q
+h5dump -a /parameters/shear-start "$out" | grep -q affine # fails unless the key is stored

@@ -262,3 +262,26 @@ TEST(IntegrationFrozenSample, ReadsSchema15FramePairsAsAReplaySamplesThem) {
 }
 
 } // namespace
+
+namespace {
+
+const std::string kSample16 = std::string(DEM_TEST_DATA_DIR) + "/run-schema-1.6.h5";
+
+// Guards: the 1.6 sample stores shear-start = affine and its frame 0 holds the affine spin; the
+// 1.5 sample, written before the key, reads as rest (the documented default, how it started).
+TEST(IntegrationFrozenSample, ReadsSchema16ShearStartAndDefaultsOlderFilesToRest) {
+    dem::RunFileReader file(kSample16);
+    EXPECT_EQ(file.version().minor, 6);
+    const dem::Checkpoint first = file.checkpoint(0);
+    EXPECT_EQ(first.parameters.shear_start, "affine");
+    EXPECT_EQ(std::get<std::string>(file.parameters().at("shear-start")), "affine");
+    const dem::Frame f0 = file.frame(0);
+    const double rate = first.box.shearRate();
+    for (double w : f0.particles.omega)
+        ASSERT_EQ(w, -0.5 * rate);
+    dem::RunFileReader older(kSample15);
+    EXPECT_EQ(older.checkpoint(0).parameters.shear_start, "rest");
+    EXPECT_EQ(older.parameters().count("shear-start"), 0u);
+}
+
+} // namespace

@@ -49,7 +49,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_SPEC = os.path.normpath(os.path.join(HERE, "..", "..", "schemas", "run-file.md"))
 
 H5MD_VERSION = [1, 1]
-SCHEMA_VERSION = [1, 5]
+SCHEMA_VERSION = [1, 6]
 LEES_EDWARDS_VERSION = [1, 0]
 
 KINDS = {"group", "dataset", "attribute"}
@@ -329,8 +329,10 @@ def check_schema(f, spec, report):
     # (d) versions
     # A file declares the earliest minor that describes it: up to 1.4, 1.3 unless its preparation
     # was checkpointed (1.4's /preparation); from 1.5 every new file stores its frames' pairs.
-    if "pairs" in f:
+    if "shear-start" in f["parameters"].attrs:
         declared = SCHEMA_VERSION
+    elif "pairs" in f:
+        declared = [SCHEMA_VERSION[0], 5]
     else:
         declared = [SCHEMA_VERSION[0], 4 if "preparation" in f else 3]
     for obj, want in (("/h5md", H5MD_VERSION), ("/h5md/modules/dem2d", declared)):
@@ -837,7 +839,7 @@ def check_events(f, report, fresh):
     details = []
     required = {"created": {"parameters": str, "version": str, "build_type": str, "host": str},
                 "prepared": {"relaxation_steps": int, "kinetic_energy_per_particle": (int, float)},
-                "shear-started": {"shear_rate": (int, float)},
+                "shear-started": {"shear_rate": (int, float)},  # and from 1.6 "start" (below)
                 "snapshot": {"frame": int},
                 "checkpoint": {"checkpoint": int, "contacts": int},
                 "restarted": {"checkpoint": int, "step": int, "version": str, "build_type": str, "host": str},
@@ -949,6 +951,10 @@ def check_events(f, report, fresh):
                                 ("kinetic_energy_per_particle", "prepared-kinetic-energy")):
                 if field in d and read_attr(f, "/parameters", attr) is not None and d[field] != read_attr(f, "/parameters", attr):
                     report(f"{E}/detail[{k}] (prepared): {field} {d[field]!r} differs from /parameters@{attr}")
+        if kd == "shear-started" and "shear-start" in f["parameters"].attrs and "start" not in d:
+            report(f"{E}/detail[{k}] (shear-started): no start field in a 1.6 file")
+        if kd == "shear-started" and "start" in d and d["start"] != read_attr(f, "/parameters", "shear-start"):
+            report(f"{E}/detail[{k}] (shear-started): start differs from /parameters@shear-start")
         if kd == "shear-started" and "shear_rate" in d and d["shear_rate"] != read_attr(f, "/parameters", "shear-rate"):
             report(f"{E}/detail[{k}] (shear-started): shear_rate differs from /parameters@shear-rate")
 
@@ -1053,6 +1059,8 @@ def main():
                    ("run-schema-1.4.h5 (preparation checkpointed)", os.path.join(data, "run-schema-1.4.h5"),
                     None, None, False, False),
                    ("run-schema-1.5.h5 (frames with pairs)", os.path.join(data, "run-schema-1.5.h5"),
+                    None, None, True, False),
+                   ("run-schema-1.6.h5 (affine start)", os.path.join(data, "run-schema-1.6.h5"),
                     None, None, True, False)]
         print(f"run files in {work}")
 

@@ -93,7 +93,8 @@ void printSummary(const dem::RunReport& r, const dem::RunParameters& params, con
             std::printf("stopped by signal %d at step %lld; checkpoint written, continue with "
                         "--restart %s\n",
                         r.signal, static_cast<long long>(r.steps_done), out.c_str());
-        std::printf("kernel: %s, threads: %d\n", r.kernel.c_str(), params.threads);
+        std::printf("kernel: %s, threads: %d, shear start: %s\n", r.kernel.c_str(), params.threads,
+                    params.shear_start.c_str());
         if (params.from_lammps.empty() && fresh)
             std::printf("prepared: %lld relaxation steps, KE/N = %.3g\n",
                         static_cast<long long>(r.relaxation_steps), r.relaxed_kinetic_energy);
