@@ -40,6 +40,8 @@ ALLOWED = {
     ("seed", "tools/dem-collect/main.cpp"): "keys in which the runs of one model may differ (replicas, placements)",
     ("from-lammps", "tools/dem-collect/main.cpp"): "keys in which the runs of one model may differ (replicas, placements)",
     ("out", "tools/dem-collect/main.cpp"): "dem-collect's own --out option",
+    ("out", "tools/dem-render/main.cpp"): "dem-render's own --out option (and --info's field out)",
+    ("kn", "tools/dem-render/render.cpp"): "the unit kn of a colour bar's divisor (p_rms, tau_rms)",
 }
 
 

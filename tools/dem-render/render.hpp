@@ -72,7 +72,8 @@ Rgb colourOf(const FieldScale& scale, double scaled);
 
 /// The colour bar's label, e.g. "p_i / p_rms" (pressure), "tau_i / tau_rms", "omega_i / (-rate/2)".
 std::string fieldLabel(Field field);
-/// The unit of the divisor: "kn" (pressure), "kn d0^2" (torque), "sqrt(kn/m0)" (spins), "".
+/// The unit of the divisor: kn (pressure), kn d0^2 (torque), sqrt(kn/m0) (spins); empty for
+/// species.
 std::string divisorUnit(Field field);
 
 // ---------------------------------------------------------------------------------------------
