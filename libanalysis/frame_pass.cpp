@@ -2,7 +2,10 @@
 
 #include "libdem/core/observables.hpp"
 
+#include <cstdio>
 #include <map>
+#include <stdexcept>
+#include <string>
 
 namespace dem::analysis {
 
@@ -16,8 +19,13 @@ FrameWindow frameWindow(const RunFileReader& file, double from, double to) {
     for (std::size_t k = 0; k < steps.size() && k < strain.size(); ++k)
         strain_of[steps[k]] = strain[k];
     const std::vector<std::int64_t>& frames = file.frameSteps();
+    w.file_frames = frames.size();
     for (std::size_t k = 0; k < frames.size(); ++k) {
         const auto it = strain_of.find(frames[k]);
+        if (it != strain_of.end()) {
+            if (k == 0) w.file_first = it->second;
+            w.file_last = it->second;
+        }
         if (it == strain_of.end() || it->second < from || it->second > to) continue;
         w.frames.push_back(k);
         w.strain.push_back(it->second);
@@ -25,6 +33,16 @@ FrameWindow frameWindow(const RunFileReader& file, double from, double to) {
     if (file.checkpointCount() > 0)
         w.shear_rate = file.checkpoint(file.checkpointCount() - 1).box.shearRate();
     return w;
+}
+
+void requireFrames(const FrameWindow& w, const std::string& path) {
+    if (!w.frames.empty()) return;
+    char m[320];
+    std::snprintf(m, sizeof m,
+                  ": no frame in the window %g <= strain <= %g (its %zu frames span strain %g to "
+                  "%g; set frame-strain or frame-interval so that the window holds some)",
+                  w.from, w.to, w.file_frames, w.file_first, w.file_last);
+    throw std::runtime_error(path + m);
 }
 
 void runPass(const RunFileReader& file, const FrameWindow& window, FramePass& pass) {

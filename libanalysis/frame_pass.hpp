@@ -5,6 +5,7 @@
 #include "libdem/format/run_file_reader.hpp"
 
 #include <cstddef>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -14,9 +15,11 @@ namespace dem::analysis {
 /// of its step: every frame step is a sample step).
 struct FrameWindow {
     double from = 0.0, to = 0.0;
-    std::vector<std::size_t> frames; ///< indices into the file's frames, in time order
-    std::vector<double> strain;      ///< of each
-    double shear_rate = 0.0;         ///< in force at the run's end
+    std::vector<std::size_t> frames;          ///< indices into the file's frames, in time order
+    std::vector<double> strain;               ///< of each
+    double shear_rate = 0.0;                  ///< in force at the run's end
+    std::size_t file_frames = 0;              ///< frames the file holds
+    double file_first = 0.0, file_last = 0.0; ///< strain of its first and last frame
 };
 FrameWindow frameWindow(const RunFileReader& file, double from, double to);
 
@@ -48,6 +51,10 @@ public:
 private:
     std::vector<FramePass*> passes_;
 };
+
+/// Throws std::runtime_error naming the file (`path`), the window and the strain range of the
+/// file's frames when `window` holds no frame.
+void requireFrames(const FrameWindow& window, const std::string& path);
 
 /// Runs `pass` over the frames of `window`.
 void runPass(const RunFileReader& file, const FrameWindow& window, FramePass& pass);

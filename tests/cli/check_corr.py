@@ -239,7 +239,7 @@ def main():
     check(r.returncode == 2 and "no --field" in r.stderr, "no field is bad usage")
     old = os.path.join(DATA, "run-schema-1.3.h5")
     r = run([corr, old, "--field", "torque", "--network", "--window", "0:100"])
-    check(r.returncode == 1 and old in r.stderr and "no contact pairs (schema 1.3 < 1.5)" in r.stderr
+    check(r.returncode == 1 and old in r.stderr and "no pairs (schema 1.3;" in r.stderr
           and len(r.stderr.strip().splitlines()) == 1, f"--network on a 1.3 file: {r.stderr.strip()}")
     r = run([corr, old, "--field", "torque", "--window", "0:100"])
     check(r.returncode == 0 and json.loads(r.stdout)[0]["torque_sign_by_network_distance"] is None,

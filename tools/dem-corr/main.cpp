@@ -120,21 +120,9 @@ int main(int argc, char** argv) {
         std::cout.precision(std::numeric_limits<double>::max_digits10);
         for (const std::string& path : args.files) {
             const dem::tool::OpenedRun run = dem::tool::openRun(path, args.window);
-            if (network && !run.file.hasPairs()) {
-                const dem::SchemaVersion v = run.file.version();
-                throw std::runtime_error(path + ": has no contact pairs (schema " +
-                                         std::to_string(v.major) + "." + std::to_string(v.minor) +
-                                         " < 1.5); --network needs a file written with them");
-            }
+            if (network) dem::tool::requirePairs(run, path, "--network");
             const auto w = dem::analysis::frameWindow(run.file, run.from, run.to);
-            if (w.frames.empty()) {
-                char m[256];
-                std::snprintf(m, sizeof m,
-                              ": no frame in the window %g <= strain <= %g (%zu frames in all; "
-                              "set frame-interval so that the window holds some)",
-                              run.from, run.to, run.file.frameCount());
-                throw std::runtime_error(path + m);
-            }
+            dem::analysis::requireFrames(w, path);
             SpatialCorrelation c(o);
             try {
                 dem::analysis::runPass(run.file, w, c);

@@ -147,14 +147,7 @@ int main(int argc, char** argv) {
             const double from = run.from, to = run.to;
             const dem::RunFileReader& file = run.file;
             const auto w = dem::analysis::frameWindow(file, from, to);
-            if (w.frames.empty()) {
-                char m[256];
-                std::snprintf(m, sizeof m,
-                              ": no frame in the window %g <= strain <= %g (%zu frames in all; "
-                              "set frame-interval so that the window holds some)",
-                              from, to, file.frameCount());
-                throw std::runtime_error(path + m);
-            }
+            dem::analysis::requireFrames(w, path);
             dem::analysis::ShearProfile s(width, static_cast<std::size_t>(points));
             try {
                 dem::analysis::runPass(file, w, s);
