@@ -34,12 +34,12 @@ std::string runTitle(const dem::RunParameters& p) {
            ", rate = " + formatted("%g", p.shear_rate);
 }
 
-/// The colour bar's label: the scaled quantity and, where one number applies to the whole bar,
-/// the divisor with its unit (`what` names it: "p_rms", "max p_rms", ...).
+/// The colour bar's label: the scaled quantity and, where one number applies to the whole bar, on
+/// a second line the divisor with its unit ("max p_rms = ..." for a sequence's shared scale).
 std::string barLabel(const render::FieldScale& s, bool with_divisor, bool maximum) {
     std::string label = render::fieldLabel(s.field);
     if (!with_divisor || s.field == render::Field::kSpecies) return label;
-    label += "   (";
+    label += '\n';
     if (s.field == render::Field::kPressure || s.field == render::Field::kTorque) {
         if (maximum) label += "max ";
         label += s.field == render::Field::kPressure ? "p_rms" : "\u03c4_rms";
@@ -51,7 +51,6 @@ std::string barLabel(const render::FieldScale& s, bool with_divisor, bool maximu
     }
     label += ' ';
     label += render::divisorUnit(s.field);
-    label += ')';
     return label;
 }
 

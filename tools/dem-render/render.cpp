@@ -330,7 +330,7 @@ void drawContacts(cairo_t* cr, const Frame& frame, const PageTransform& t) {
                 const double fn = q.normal_conservative + q.normal_dissipative;
                 width = mean > 0.0 ? kContactWidth * t.scale * std::max(fn, 0.0) / mean : 0.0;
             }
-            width = std::max(width, 0.5);
+            width = std::max(width, shell ? 1.0 : 0.5);
             const double pad = 0.5 * width / t.scale;
             shifts.clear();
             imageShifts(t.cell, std::min(x0, x1) - pad, std::max(x0, x1) + pad,
@@ -432,11 +432,27 @@ void drawColourBar(cairo_t* cr, const FieldScale& scale, const Rect& bar,
         text(cr, bar.left + bar.width + 7.0, y, s, 11.0, 0.0, 0.5);
         widest = std::max(widest, textWidth(cr, s, 11.0));
     }
-    cairo_save(cr);
-    cairo_translate(cr, bar.left + bar.width + 7.0 + widest + 8.0, bar.top + 0.5 * bar.height);
-    cairo_rotate(cr, -0.5 * std::numbers::pi);
-    text(cr, 0.0, 0.0, label, 12.0, 0.5, 0.0);
-    cairo_restore(cr);
+    // The label along the bar, one rotated line per '\n'-separated part, shrunk to the bar's
+    // height when longer.
+    std::vector<std::string> lines;
+    for (std::size_t from = 0;;) {
+        const std::size_t to = label.find('\n', from);
+        lines.push_back(label.substr(from, to == std::string::npos ? to : to - from));
+        if (to == std::string::npos) break;
+        from = to + 1;
+    }
+    double size = 12.0, longest = 0.0;
+    for (const std::string& line : lines)
+        longest = std::max(longest, textWidth(cr, line, size));
+    if (longest > bar.height) size = std::max(6.0, size * bar.height / longest);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+        cairo_save(cr);
+        cairo_translate(cr, bar.left + bar.width + 7.0 + widest + 8.0 + 1.4 * size * k,
+                        bar.top + 0.5 * bar.height);
+        cairo_rotate(cr, -0.5 * std::numbers::pi);
+        text(cr, 0.0, 0.0, lines[k], size, 0.5, 0.0);
+        cairo_restore(cr);
+    }
 }
 
 void drawContactLegend(cairo_t* cr, const Rect& bar, double scale) {
@@ -450,7 +466,7 @@ void drawContactLegend(cairo_t* cr, const Rect& bar, double scale) {
     const double dash = std::max(2.0, kShellDash * scale);
     cairo_set_dash(cr, &dash, 1, 0.0);
     setColour(cr, kShellColour);
-    cairo_set_line_width(cr, std::max(0.5, kShellWidth * scale));
+    cairo_set_line_width(cr, std::max(1.0, kShellWidth * scale));
     cairo_move_to(cr, x0, y0 + 18.0);
     cairo_line_to(cr, x0 + 22.0, y0 + 18.0);
     cairo_stroke(cr);
@@ -463,13 +479,22 @@ void drawFigure(cairo_t* cr, const Figure& figure, const FigureLayout& layout) {
     cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
     cairo_paint(cr);
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    // Unhinted metrics: text widths scale with the font size (so a title shrunk to fit does fit)
+    // and are the same on every surface.
+    cairo_font_options_t* options = cairo_font_options_create();
+    cairo_font_options_set_hint_metrics(options, CAIRO_HINT_METRICS_OFF);
+    cairo_set_font_options(cr, options);
+    cairo_font_options_destroy(options);
     for (std::size_t k = 0; k < figure.panels.size(); ++k)
         drawPanel(cr, figure.panels[k], layout.panels[k]);
     cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
     for (int c = 0; c < figure.columns && c < static_cast<int>(figure.column_titles.size()); ++c) {
+        // A title wider than its column is shrunk to fit it.
         const PageTransform& t = layout.panels[static_cast<std::size_t>(c)];
-        text(cr, t.left + 0.5 * t.width(), t.top - 0.5 * kTitleBand,
-             figure.column_titles[static_cast<std::size_t>(c)], 13.0, 0.5, 0.5);
+        const std::string& title = figure.column_titles[static_cast<std::size_t>(c)];
+        const double room = t.width() + kGap, wide = textWidth(cr, title, 13.0);
+        const double size = wide > room ? std::max(6.0, 13.0 * room / wide) : 13.0;
+        text(cr, t.left + 0.5 * t.width(), t.top - 0.5 * kTitleBand, title, size, 0.5, 0.5);
     }
     for (int r = 0; r < figure.rows; ++r) {
         const Panel& first = figure.panels[static_cast<std::size_t>(r * figure.columns)];

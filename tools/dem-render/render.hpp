@@ -125,7 +125,7 @@ struct Figure {
     int rows = 1, columns = 1;
     std::vector<Panel> panels;
     std::vector<std::string> column_titles; ///< one per column (empty: no title band)
-    std::vector<std::string> row_labels;    ///< the colour bar label of each row
+    std::vector<std::string> row_labels;    ///< each row's colour bar label; '\n' breaks lines
     double size = 800.0;                    ///< the larger side of each cell, in page units
 };
 
@@ -149,8 +149,9 @@ constexpr double kMargin = 10.0, kGap = 12.0, kTitleBand = 24.0, kBarBand = 150.
 
 // The contact network's style (documented in the README): a contact (F_c > 0) is a solid line of
 // width kContactWidth * F_n / <F_n> d0 (F_n = F_c + F_d, <F_n> the frame's mean over its
-// contacts), at least half a page unit; an attractive-shell pair (F_c <= 0) a dashed green line.
-constexpr double kContactWidth = 0.1, kShellWidth = 0.04, kShellDash = 0.15;
+// contacts), at least half a page unit; an attractive-shell pair (F_c <= 0) a dashed green line
+// of width kShellWidth d0, at least one page unit (thinner, it vanishes in a large system).
+constexpr double kContactWidth = 0.1, kShellWidth = 0.06, kShellDash = 0.15;
 
 /// An in-memory rendering (what a PNG holds): 8-bit RGB by row, top row first.
 struct Raster {
