@@ -143,7 +143,12 @@ def main():
             compared += 1
             if ref.get(col) != value:
                 differ.append(f"{row['file']} {col}: {value} against dem-stats {ref.get(col)}")
-    check(compared == 3 * (len(header) - 1) and len(header) == 9 + 3 * 21 and not differ,
+    stats_header = run([stats, "r1.h5", "--csv"]).stdout.splitlines()[0].split(",")
+    observables = [c[:-len("_error")] for c in stats_header if c.endswith("_error")]
+    check(header[9:] == [c for o in observables for c in (o, o + "_error", o + "_blocks")]
+          and len(observables) >= 21,
+          f"then each of dem-stats's {len(observables)} observables: mean, error, blocks")
+    check(compared == 3 * (len(header) - 1) and not differ,
           f"every one of the {compared} cells equals dem-stats --csv's text {differ[:3]}")
     r = run([collect, "r3.h5", "r2.h5", "r1.h5"])
     check(r.returncode == 0 and r.stdout == open("table.csv").read(),
