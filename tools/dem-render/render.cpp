@@ -578,27 +578,35 @@ bool writeFigure(const Figure& figure, const FigureLayout& layout, const std::st
     if (std::filesystem::is_directory(path))
         throw std::runtime_error(path + ": is a directory, not an output file");
     const std::string work = path + ".partial";
-    if (*format == Format::kPng) {
-        const SurfacePtr surface = imageSurface(figure, layout);
-        check(cairo_surface_write_to_png(surface.get(), work.c_str()), work + ": cannot write");
-    } else {
-        const double w = layout.width, h = layout.height;
-        SurfacePtr surface(*format == Format::kSvg ? cairo_svg_surface_create(work.c_str(), w, h)
-                                                   : cairo_pdf_surface_create(work.c_str(), w, h),
-                           &cairo_surface_destroy);
-        check(cairo_surface_status(surface.get()), work + ": cannot write");
-        // No creation date (cairo writes the clock's by default; an invalid date, here the empty
-        // one, leaves it out), so that the same command writes the same bytes and a repeated one
-        // finds its output up to date.
-        if (*format == Format::kPdf)
-            cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATE_DATE, "");
-        {
-            ContextPtr cr(cairo_create(surface.get()), &cairo_destroy);
-            drawFigure(cr.get(), figure, layout);
-            check(cairo_status(cr.get()), "drawing failed");
+    // A failed rendering leaves no working copy behind.
+    try {
+        if (*format == Format::kPng) {
+            const SurfacePtr surface = imageSurface(figure, layout);
+            check(cairo_surface_write_to_png(surface.get(), work.c_str()), work + ": cannot write");
+        } else {
+            const double w = layout.width, h = layout.height;
+            SurfacePtr surface(*format == Format::kSvg
+                                   ? cairo_svg_surface_create(work.c_str(), w, h)
+                                   : cairo_pdf_surface_create(work.c_str(), w, h),
+                               &cairo_surface_destroy);
+            check(cairo_surface_status(surface.get()), work + ": cannot write");
+            // No creation date (cairo writes the clock's by default; an invalid date, here the
+            // empty one, leaves it out), so that the same command writes the same bytes and a
+            // repeated one finds its output up to date.
+            if (*format == Format::kPdf)
+                cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATE_DATE, "");
+            {
+                ContextPtr cr(cairo_create(surface.get()), &cairo_destroy);
+                drawFigure(cr.get(), figure, layout);
+                check(cairo_status(cr.get()), "drawing failed");
+            }
+            cairo_surface_finish(surface.get());
+            check(cairo_surface_status(surface.get()), work + ": cannot write");
         }
-        cairo_surface_finish(surface.get());
-        check(cairo_surface_status(surface.get()), work + ": cannot write");
+    } catch (...) {
+        std::error_code ignored;
+        std::filesystem::remove(work, ignored);
+        throw;
     }
     if (std::filesystem::exists(path)) {
         const bool same = readAll(path) == readAll(work);
