@@ -72,34 +72,15 @@ Observables frameObservables(const Frame& frame, double strain, int profile_bins
         s.yx *= -inv_area;
     }
 
-    // Kinetic stress relative to the mass-weighted mean flow V_x(y) of equal-width bins.
-    const int bins = profile_bins > 0 ? profile_bins : defaultProfileBins(frame.ly);
-    std::vector<double> bin_mass(bins, 0.0), bin_momentum(bins, 0.0);
-    auto binOf = [&](double y) {
-        return std::clamp(static_cast<int>(std::floor((y - frame.ylo) / frame.ly * bins)), 0,
-                          bins - 1);
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-        bin_mass[binOf(p.y[i])] += p.mass[i];
-        bin_momentum[binOf(p.y[i])] += p.mass[i] * p.vx[i];
-    }
-    double spin_sum = 0.0, torque_sq = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const int b = binOf(p.y[i]);
-        const double dvx = p.vx[i] - bin_momentum[b] / bin_mass[b], dvy = p.vy[i], m = p.mass[i];
-        o.kinetic.xx += m * dvx * dvx;
-        o.kinetic.yy += m * dvy * dvy;
-        o.kinetic.xy += m * dvx * dvy;
-        o.kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
-        o.fluctuating_kinetic_energy += 0.5 * m * (dvx * dvx + dvy * dvy);
-        o.rotational_energy += 0.5 * diskInertia(m, p.radius[i]) * p.omega[i] * p.omega[i];
-        spin_sum += p.omega[i];
-        torque_sq += p.torque[i] * p.torque[i];
-    }
-    o.kinetic.xx *= -inv_area;
-    o.kinetic.yy *= -inv_area;
-    o.kinetic.xy *= -inv_area;
-    o.kinetic.yx = o.kinetic.xy;
+    // The kinetic stress about V_x(y) and the sums over particles, as the engine computes them.
+    const ParticleSums sums =
+        particleSums(p, frame.ylo, frame.ly, box.area(),
+                     profile_bins > 0 ? profile_bins : defaultProfileBins(frame.ly));
+    o.kinetic = sums.kinetic;
+    o.kinetic_energy = sums.kinetic_energy;
+    o.fluctuating_kinetic_energy = sums.fluctuating_kinetic_energy;
+    o.rotational_energy = sums.rotational_energy;
+    const double spin_sum = sums.spin_sum, torque_sq = sums.torque_sq;
     o.total = o.kinetic;
     for (const StressTensor& s : o.part) {
         o.total.xx += s.xx;

@@ -48,6 +48,20 @@ inline int defaultProfileBins(double ly) {
     return bins > 1 ? bins : 1;
 }
 
+/// What the particles alone give of a sample: the kinetic stress (eq. stress, -(1/A) sum m dv dv
+/// with dv relative to the mass-weighted V_x(y) of `bins` equal slabs of [ylo, ylo + ly)), the
+/// energies, and the sums behind Omega and tau_rms. `visit`: the order of the sums (indices into
+/// `p`; null: storage order), so that their bits do not depend on how the particles are stored.
+struct ParticleSums {
+    StressTensor kinetic{};
+    double kinetic_energy = 0.0, fluctuating_kinetic_energy = 0.0, rotational_energy = 0.0;
+    double spin_sum = 0.0;  ///< sum omega_i
+    double torque_sq = 0.0; ///< sum tau_i^2
+};
+struct Particles;
+ParticleSums particleSums(const Particles& p, double ylo, double ly, double area, int bins,
+                          const std::uint32_t* visit = nullptr);
+
 /// The series that gives each sample's strain (the first of observableNames()).
 inline constexpr const char* kStrainSeries = "strain";
 

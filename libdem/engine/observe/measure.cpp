@@ -54,47 +54,13 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
         s.yx *= -0.5 * inv_area;
     }
 
-    // Local mean flow V_x(y), mass weighted per bin.
-    const int bins = std::max(1, profile.bins);
-    std::vector<double> bin_mass(bins, 0.0), bin_momentum(bins, 0.0);
-    auto binOf = [&](double y) {
-        return std::clamp(static_cast<int>(std::floor((y - box.ylo()) / box.ly() * bins)), 0,
-                          bins - 1);
-    };
-    for (std::size_t m = 0; m < n; ++m) {
-        const std::size_t i = at(m);
-        const int b = binOf(p.y[i]);
-        bin_mass[b] += p.mass[i];
-        bin_momentum[b] += p.mass[i] * p.vx[i];
-    }
-    double spin_sum = 0.0, torque_sq = 0.0;
-    double kinetic_xx = 0.0, kinetic_yy = 0.0, kinetic_xy = 0.0;
-    double kinetic_energy = 0.0, fluctuating_energy = 0.0, rotational_energy = 0.0;
-    for (std::size_t visited = 0; visited < n; ++visited) {
-        const std::size_t i = at(visited);
-        const int b = binOf(p.y[i]);
-        const double dvx = p.vx[i] - bin_momentum[b] / bin_mass[b];
-        const double dvy = p.vy[i];
-        const double m = p.mass[i];
-        kinetic_xx += m * dvx * dvx;
-        kinetic_yy += m * dvy * dvy;
-        kinetic_xy += m * dvx * dvy;
-        kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
-        fluctuating_energy += 0.5 * m * (dvx * dvx + dvy * dvy);
-        rotational_energy += 0.5 * diskInertia(m, p.radius[i]) * p.omega[i] * p.omega[i];
-        spin_sum += p.omega[i];
-        torque_sq += p.torque[i] * p.torque[i];
-    }
-    o.kinetic.xx = kinetic_xx;
-    o.kinetic.yy = kinetic_yy;
-    o.kinetic.xy = kinetic_xy;
-    o.kinetic_energy = kinetic_energy;
-    o.fluctuating_kinetic_energy = fluctuating_energy;
-    o.rotational_energy = rotational_energy;
-    o.kinetic.xx *= -inv_area;
-    o.kinetic.yy *= -inv_area;
-    o.kinetic.xy *= -inv_area;
-    o.kinetic.yx = o.kinetic.xy;
+    // The kinetic stress about the local mean flow V_x(y), the energies, the spin and torque sums.
+    const ParticleSums sums = particleSums(p, box.ylo(), box.ly(), box.area(), profile.bins, visit);
+    o.kinetic = sums.kinetic;
+    o.kinetic_energy = sums.kinetic_energy;
+    o.fluctuating_kinetic_energy = sums.fluctuating_kinetic_energy;
+    o.rotational_energy = sums.rotational_energy;
+    const double spin_sum = sums.spin_sum, torque_sq = sums.torque_sq;
 
     o.total = o.kinetic;
     for (const auto& s : o.part) {
