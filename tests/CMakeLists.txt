@@ -99,6 +99,16 @@ set_tests_properties(readme_first_command PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME shear_start
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_shear_start.py ${PROJECT_BINARY_DIR}
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/shear-start)
+# The sweep workflow (workflow/Snakefile): the small sweep end to end with -j 2, so alone; its
+# Slurm part (a one-node cluster on localhost) is its own test, skipped where it cannot start.
+add_test(NAME sweep_workflow
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/workflow/check_sweep.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/sweep-workflow)
+set_tests_properties(sweep_workflow PROPERTIES RUN_SERIAL TRUE)
+add_test(NAME sweep_slurm
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/workflow/check_sweep_slurm.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/sweep-slurm)
+set_tests_properties(sweep_slurm PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 
@@ -113,7 +123,7 @@ set(dem_system_tests lammps_crosscheck cli_checks restart_and_crash_safety reade
     interop_h5py_mdanalysis portable_build_matches_native parameter_table json_outputs
     layers_and_format_alone threads_and_values signals_at_every_phase dem_stats dem_dist
     readme_first_command shear_start
-    dem_profile dem_corr dem_collect dem_render)
+    dem_profile dem_corr dem_collect dem_render sweep_workflow sweep_slurm)
 if(TEST schema_conformance)
   list(APPEND dem_system_tests schema_conformance)
 endif()

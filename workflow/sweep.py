@@ -17,14 +17,18 @@ import sys
 
 import yaml
 
-# Measured on this project's 2-core development machine (docs in README "Sweeps"): dem-sim,
-# N = 8192, phi = 0.80, a = 1e-3, rate = 1e-3, one thread, shear loop only.
-DEFAULT_SPEED = 3.0e7  # particle-steps per second per core
+# Measured on this project's 2-core development machine (README "Sweeps"): dem-sim, N = 8192,
+# phi = 0.80, a = 1e-3, rate = 1e-3, one thread, 8000 shear steps: 6.2e7 particle-steps per
+# CPU-second (2.7e7 per wall second on a machine shared at load 10; docs/performance.md: 5.7e7 to
+# 6.6e7 on a quiet one). The sweep assumes 5e7, 20 % below.
+DEFAULT_SPEED = 5.0e7  # particle-steps per second per core
+# The preparation of that packing took 524759 relaxation steps (KE/N < 1e-8).
+RELAX_STEPS = 5.2e5
 # libdem/core/run_parameters.cpp: peak memory of a run, measured at N = 524288.
 BYTES_PER_PARTICLE = 1330.0
-# What a run needs besides: the process, HDF5 and the run file's write buffers (measured as the
-# peak RSS of N = 256 and N = 8192 runs less 1330 B/particle; see README "Sweeps").
-BASE_BYTES = 64e6
+# What a run needs besides: the process, HDF5 and the run file's write buffers. Measured: a peak
+# RSS of 48 MB for N = 8192 (its preparation and 4000 shear steps), 1330 B/particle being 11 MB.
+BASE_BYTES = 40e6
 
 GRID_KEYS = {"phi", "attraction", "shear-rate", "N", "seed"}
 # dem-sim keys a sweep may set for every point (every stored scene key but the grid's, `steps`,
@@ -256,7 +260,7 @@ class Sweep:
 
     # --- cost ------------------------------------------------------------------------------------
 
-    def estimate(self, relax_steps=2.0e5):
+    def estimate(self, relax_steps=RELAX_STEPS):
         """Steps and core-hours: shear steps strain/(rate dt) per point, the preparations at
         `relax_steps` relaxation steps each, all at `speed` particle-steps/s per core."""
         rows, total_ps = {}, 0.0
@@ -308,7 +312,7 @@ def print_estimate(s, out=sys.stdout):
         seg = len(next(p for p in s.points.values() if p["shear-rate"] == rate)["segments"])
         print(f"{rate:>8g} {n:>6} {steps:>12.4g} {ps:>15.4g} {ps / core:>11.4g} {seg:>14}", file=out)
     print(f"shear: {total:.4g} particle-steps = {total / core:.4g} core-hours; preparations "
-          f"(~2e5 relaxation steps each): {prep / core:.3g} core-hours; total "
+          f"(5.2e5 relaxation steps each): {prep / core:.3g} core-hours; total "
           f"{(total + prep) / core:.4g} core-hours ({(total + prep) / core / 24 / 365:.3g} "
           f"core-years)", file=out)
 

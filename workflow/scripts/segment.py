@@ -115,7 +115,9 @@ def finish(code, why, what, work):
     """The job's exit status for dem-sim's `code`."""
     if code == 0:
         return 0
-    if code in (128 + signal.SIGTERM, 128 + signal.SIGINT, -signal.SIGKILL, 128 + signal.SIGKILL):
+    if code in (128 + signal.SIGTERM, 128 + signal.SIGINT, 128 + signal.SIGKILL, -signal.SIGTERM,
+                -signal.SIGINT, -signal.SIGKILL):
+        # (negative: killed before its handlers were installed, or by SIGKILL after the grace)
         say(f"{what}: stopped by {why or 'a signal'} (dem-sim exit {code}); its checkpoint is in "
             f"{work}: run the job again (Snakemake retries it) to continue with --restart")
         return STOPPED

@@ -5,7 +5,7 @@
 # 1, 2, 5 per decade over the range (10 rates, 400 points). Strain 10, averages over 8 to 10
 # (dem-sim's defaults), the paper's preparation (KE/N < 1e-8) and dt = 2.5e-3.
 #   snakemake -s workflow/Snakefile --configfile workflow/sweeps/paper.yaml -n          # the jobs
-#   snakemake -s workflow/Snakefile --configfile workflow/sweeps/paper.yaml estimate    # core-hours
+#   snakemake -s workflow/Snakefile estimate --configfile workflow/sweeps/paper.yaml    # core-hours
 #   snakemake -s workflow/Snakefile --configfile workflow/sweeps/paper.yaml --profile workflow/profiles/slurm
 name: paper
 grid:
