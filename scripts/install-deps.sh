@@ -9,6 +9,7 @@ packages=(
   lammps
   python3-numpy python3-h5py python3-mdanalysis python3-matplotlib
   time
+  snakemake slurm-wlm munge   # the sweep workflow (workflow/), and its test on a local Slurm cluster
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -234,7 +234,8 @@ class Sweep:
         if self.segment_strain is not None:
             per = self.segment_strain
         else:
-            steps = 0.8 * self.segment_hours * 3600 * self.speed * self.threads / n
+            # 70 %: the speed assumes perfect thread scaling (2 threads: 87 % at N = 8192)
+            steps = 0.7 * self.segment_hours * 3600 * self.speed * self.threads / n
             per = steps * rate * self.dt
         k = max(1, math.ceil(self.strain / per - 1e-9))
         return [float(f"{self.strain * (i + 1) / k:.12g}") for i in range(k)]
