@@ -8,3 +8,8 @@ add_executable(dem-bench-machine machine/machine_probe.cpp)
 target_compile_options(dem-bench-machine PRIVATE -fno-math-errno)
 find_package(Threads REQUIRED)
 target_link_libraries(dem-bench-machine PRIVATE dem_native Threads::Threads)
+
+# The analysis tools' floor: RunFileReader::frame(k) for every frame, nothing else
+# (bench/analysis/tool_speed.py).
+add_executable(dem-bench-read-frames analysis/read_frames.cpp)
+target_link_libraries(dem-bench-read-frames PRIVATE dem_format)
