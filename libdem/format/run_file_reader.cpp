@@ -243,7 +243,10 @@ Frame RunFileReader::frame(std::size_t k) const {
     Frame fr;
     fr.step = frame_steps_[k];
     fr.time = h5::readDoubleRows(f, kFrameTime, k, 1).at(0);
-    fr.particles = readStaticParticles(f, kParticleGroup, path_);
+    // The static data (ids, species, diameters, masses) of every frame are one dataset each: read
+    // once per reader, not once per frame (a pass over 200 frames read them 200 times).
+    if (!frame_static_) frame_static_ = readStaticParticles(f, kParticleGroup, path_);
+    fr.particles = *frame_static_;
     const std::size_t n = fr.particles.size();
     auto row = [&](const std::string& name, std::size_t width) {
         std::vector<double> r = h5::readDoubleRow(f, g + "/" + name + "/value", k);

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ private:
     std::vector<FramePair> readPairs(std::size_t k, const Particles& particles) const;
     SchemaVersion version_;
     bool has_pairs_ = false;
+    /// /particles/all's static data, read with the first frame (a cache behind the const frame():
+    /// a reader is not for use from several threads at once).
+    mutable std::optional<Particles> frame_static_;
     std::vector<std::int64_t> frame_steps_;
     std::vector<std::int64_t> checkpoint_steps_;
     std::vector<std::int64_t> preparation_steps_;
