@@ -23,6 +23,7 @@
 
 #include "libdem/core/observables.hpp"
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -69,12 +70,24 @@ private:
     double shear_velocity_ = 0.0;
     std::vector<double> rho_, jx_, phi_, number_, omega_, tau2_, vx_, rate_, tau_rms_;
     std::vector<StressTensor> contact_, kinetic_;
+    // The fine grid (coarse_grain.hpp), its tables and the per-frame node deposits.
+    FineGrid fine_;
+    KernelTables tables_;
+    std::vector<LineNode> cell_line_, point_line_;
+    std::vector<std::array<double, 6>> particle_nodes_; ///< m, m v_x, area, 1, omega, tau^2
+    std::vector<std::array<double, 3>> kinetic_nodes_;  ///< -m dv_x^2, -m dv_x dv_y, -m dv_y^2
+    std::vector<std::array<double, 4>> contact_nodes_;  ///< -r_x F_x, -r_x F_y, -r_y F_x, -r_y F_y
+    std::vector<double> node_mass_, node_momentum_, v_at_;
 };
 
 /// V_x at each particle of a frame, in particle order: sum_j m_j v_x,j psi(y_i - y_j) / sum_j m_j
 /// psi(y_i - y_j) over every j and its periodic images (an image a period above moves with
-/// v_x + shear_velocity), psi evaluated at the point (not cell averaged).
-std::vector<double> velocityAtParticles(const Frame& frame, const GaussianKernel& kernel);
+/// v_x + shear_velocity), psi evaluated at the point (not cell averaged), discretised on `fine`:
+/// the masses and momenta assigned to the nodes (linear weights), the point sums at the nodes
+/// (psi of the node distances) and both sums interpolated linearly to y_i (coarse_grain.hpp:
+/// psi_eff is the bilinear interpolant of psi, pointErrorBound).
+std::vector<double> velocityAtParticles(const Frame& frame, const GaussianKernel& kernel,
+                                        const FineGrid& fine);
 
 /// The relative spread of a profile: the standard deviation over the cells divided by |mean|.
 double relativeSpread(const std::vector<double>& field);

@@ -1,9 +1,12 @@
 // The coarse-grained profiles across y (libanalysis/profile): the kernel's closed forms against
-// quadrature; one particle's densities and their periodic images with the Lees-Edwards velocity
-// jump; a pair's contact stress along its branch vector, whose y-integral is the virial stress
-// exactly, across the y boundary too; the kinetic stress about the kernel velocity; affine flow on
-// a lattice commensurate with the cells (exact) and incommensurate (within the kernel's aliasing
-// bound); the shear-band widths. Hand-built frames, no files.
+// quadrature; the fine grid's linear assignment of points and branch segments (total and first
+// moment kept, the segment's weights the integral of the hat functions along it), and a
+// particle's cell fractions within the stated discretisation bound of the exact ones; one
+// particle's densities and their periodic images with the Lees-Edwards velocity jump; a pair's
+// contact stress along its branch vector, whose y-integral is the virial stress exactly, across
+// the y boundary too; the kinetic stress about the kernel velocity; affine flow on a lattice
+// commensurate with the cells (exact) and incommensurate (within the kernel's aliasing bound plus
+// the discretisation bound); the shear-band widths. Hand-built frames, no files.
 #include "libanalysis/profile/coarse_grain.hpp"
 #include "libanalysis/profile/shear_profile.hpp"
 
@@ -93,35 +96,108 @@ TEST(UnitProfileKernel, ClosedFormsMatchQuadrature) {
     EXPECT_EQ(k.density(2.1), 0.0);
     EXPECT_EQ(k.cumulative(-2.1), 0.0);
     EXPECT_EQ(k.cumulative(2.1), 1.0);
-    EXPECT_EQ(k.cumulativeIntegral(-5.0), 0.0);
-    EXPECT_EQ(k.cumulativeIntegral(4.0), 4.0);
-    for (double u : {-1.9, -0.8, 0.0, 0.3, 1.7}) {
+    for (double u : {-1.9, -0.8, 0.0, 0.3, 1.7})
         EXPECT_NEAR(k.cumulative(u), integrate([&](double t) { return k.density(t); }, -2.1, u),
                     1e-10);
-        EXPECT_NEAR(k.cumulativeIntegral(u),
-                    integrate([&](double t) { return k.cumulative(t); }, -2.1, u), 1e-10);
-        // dL/du is the kernel averaged along the branch line, for long and for tiny r.
-        for (double r : {-1.3, 0.45, 2e-4, -3e-5}) {
-            const double du = 1e-5;
-            const double slope =
-                (k.lineCumulative(u + du, r) - k.lineCumulative(u - du, r)) / (2.0 * du);
-            const double line =
-                integrate([&](double s) { return k.density(u + s * r); }, 0.0, 1.0, 20000);
-            EXPECT_NEAR(slope, line, 2e-6) << "u " << u << " r " << r;
+    // The constants of the error bounds: max |psi'|, max |psi''| and psi at the cutoff, by a scan.
+    double slope = 0.0, curvature = 0.0;
+    for (int q = -2099; q <= 2099; ++q) {
+        const double u = q * 1e-3, e = 1e-4;
+        slope = std::max(slope, std::fabs(k.density(u + e) - k.density(u - e)) / (2.0 * e));
+        curvature =
+            std::max(curvature,
+                     std::fabs(k.density(u + e) - 2.0 * k.density(u) + k.density(u - e)) / (e * e));
+    }
+    EXPECT_NEAR(k.maxSlope(), slope, 1e-6 * slope);
+    EXPECT_NEAR(k.maxCurvature(), curvature, 1e-5 * curvature);
+    EXPECT_NEAR(k.edge(), k.density(2.1 - 1e-12), 1e-12);
+}
+
+using dem::analysis::FineGrid;
+
+/// The weights a deposit gives, as (line node, weight) with the line node a + image * nodes.
+template <class Deposit>
+std::vector<std::pair<std::int64_t, double>> weightsOf(const FineGrid& g, const Deposit& deposit) {
+    std::vector<std::pair<std::int64_t, double>> out;
+    deposit([&](std::size_t a, std::int64_t image, double w) {
+        out.emplace_back(static_cast<std::int64_t>(a) + image * static_cast<std::int64_t>(g.nodes),
+                         w);
+    });
+    return out;
+}
+
+TEST(UnitProfileFineGrid, DepositsKeepTheTotalAndTheFirstMoment) {
+    const FineGrid g{-1.0, 5.0, 40, 4}; // h_f = 0.125
+    const double h = g.spacing();
+    auto hat = [&](std::int64_t a, double y) {
+        return std::max(0.0, 1.0 - std::fabs(y - g.node(a)) / h);
+    };
+    for (double y : {-1.0, -0.93, 1.3, 3.99, 4.2}) { // 4.2: past the top, node 0 of the image
+        const auto w =
+            weightsOf(g, [&](const auto& add) { dem::analysis::depositPoint(g, y, add); });
+        double total = 0.0, moment = 0.0;
+        for (const auto& [a, x] : w) {
+            total += x;
+            moment += x * g.node(a);
+            EXPECT_NEAR(x, hat(a, y), 1e-14) << y;
+        }
+        EXPECT_NEAR(total, 1.0, 1e-15);
+        EXPECT_NEAR(moment, y, 1e-14);
+    }
+    // A segment's weights are the hat functions averaged along it (quadrature), their total 1 and
+    // their first moment its midpoint; a tiny one gives the point weights at its midpoint.
+    for (double r : {1.1, -0.61, 0.05, 0.3, -2e-9}) {
+        for (double y : {-0.97, 0.5, 3.9}) {
+            const auto w =
+                weightsOf(g, [&](const auto& add) { dem::analysis::depositSegment(g, y, r, add); });
+            double total = 0.0, moment = 0.0;
+            for (const auto& [a, x] : w) {
+                total += x;
+                moment += x * g.node(a);
+                const double mean =
+                    integrate([&](double s) { return hat(a, y + s * r); }, 0.0, 1.0, 100000);
+                EXPECT_NEAR(x, mean, 1e-9) << "y " << y << " r " << r << " node " << a;
+            }
+            EXPECT_NEAR(total, 1.0, 1e-14);
+            EXPECT_NEAR(moment, y + 0.5 * r, 1e-14);
         }
     }
-    EXPECT_EQ(k.lineCumulative(-2.2, 0.05), 0.0);
-    EXPECT_EQ(k.lineCumulative(2.1, 0.5), 1.0);
-    // The two forms of L meet where they switch (|r| = 1e-3 w): L grows with r as
-    // dL/dr = int_0^1 s psi(u + s r) ds = psi(u) / 2 + r psi'(u) / 3 + O(r^2).
-    const double r1 = 0.7e-3 * 1.0001, r2 = 0.7e-3 * 0.9999;
-    EXPECT_NEAR(k.lineCumulative(0.4, r1) - k.lineCumulative(0.4, r2),
-                (r1 - r2) * k.density(0.4) * (0.5 - 0.7e-3 * 0.4 / (3.0 * 0.49)), 1e-12);
+}
+
+TEST(UnitProfileFineGrid, CellFractionsWithinTheStatedBound) {
+    // A lone disk swept across a few cells: its discretised fraction in each cell (rho h lx / m)
+    // against the exact Phi(e_{k+1} - y) - Phi(e_k - y), within fractionErrorBound; the bound is
+    // not vacuous: the worst error is a fair part of it.
+    const double lx = 2.0, ly = 12.0, w = 0.9;
+    const GaussianKernel k(w);
+    for (std::size_t cells : {24u, 31u}) {
+        const dem::analysis::ProfileGrid grid{0.0, ly, cells};
+        const FineGrid fine = FineGrid::of(grid, w);
+        ASSERT_LE(fine.spacing(), w / 16.0);
+        ASSERT_EQ(fine.nodes, cells * fine.per_cell);
+        const double bound = dem::analysis::fractionErrorBound(k, fine.spacing());
+        double worst = 0.0;
+        for (int q = 0; q < 200; ++q) {
+            const double y = 5.0 + q * 0.01237;
+            const auto s = profileOf({makeFrame(lx, ly, 0.0, 0.0, {{1.0, y}})}, w, cells);
+            const double h = grid.spacing();
+            for (std::size_t c = 0; c < cells; ++c) {
+                const double exact = k.cumulative(grid.edge(static_cast<std::int64_t>(c) + 1) - y) -
+                                     k.cumulative(grid.edge(static_cast<std::int64_t>(c)) - y);
+                worst = std::max(worst, std::fabs(s.massDensity()[c] * h * lx - exact));
+            }
+        }
+        EXPECT_LE(worst, bound) << cells;
+        EXPECT_GE(worst, 0.2 * bound) << cells;
+        std::printf("cells %zu: h_f/w %.4f, worst fraction error %.3g, bound %.3g\n", cells,
+                    fine.spacing() / w, worst, bound);
+    }
 }
 
 TEST(UnitProfileSingleParticle, DensitiesIntegrateAndWrapWithTheVelocityJump) {
-    // One disk 0.5 below the top: its kernel (c = 3) reaches 2.5 past the top, into the bottom
-    // cells, where its image of the cell below moves with vx - u.
+    // One disk 0.5 below the top: its kernel (c = 3) reaches 2.5 past the top (and h_f = 1/16
+    // more through its nodes), into the bottom cells, where its image of the cell below moves
+    // with vx - u.
     const double lx = 5.0, ly = 10.0, u = 0.3;
     const Disk d{1.0, 9.5, 0.2, -0.1, 0.05, -0.7, 2.0, 0.7};
     const auto s = profileOf({makeFrame(lx, ly, 1.2, u, {d})}, 1.0, 40);
@@ -159,13 +235,14 @@ TEST(UnitProfileSingleParticle, DensitiesIntegrateAndWrapWithTheVelocityJump) {
 }
 
 TEST(UnitProfileKinetic, StressAboutTheKernelVelocityAtEachParticle) {
-    // Two disks 1.5 apart across the y boundary: each sees the other's image, which carries the
-    // velocity jump. V_x at a disk is the kernel's mass-weighted mean there.
+    // Two disks 1.5 apart across the y boundary, off the fine nodes: each sees the other's image,
+    // which carries the velocity jump. V_x at a disk is the kernel's mass-weighted mean there.
     const double lx = 4.0, ly = 12.0, u = 0.6;
     const GaussianKernel k(1.0);
-    const Disk a{0.5, 11.5, 0.1, 0.02, 0, 0, 1.0}, b{2.5, 1.0, -0.2, -0.03, 0, 0, 1.96};
+    const Disk a{0.5, 11.53, 0.1, 0.02, 0, 0, 1.0}, b{2.5, 1.03, -0.2, -0.03, 0, 0, 1.96};
     const dem::Frame f = makeFrame(lx, ly, 0.0, u, {a, b});
-    const auto v = dem::analysis::velocityAtParticles(f, k);
+    const FineGrid fine = FineGrid::of({0.0, ly, 48}, 1.0);
+    const auto v = dem::analysis::velocityAtParticles(f, k, fine);
     const double wa = k.density(0.0), wab = k.density(1.5);
     // At a (top), b's image lies a period above and moves with vb + u; at b, a's image lies a
     // period below and moves with va - u.
@@ -173,11 +250,22 @@ TEST(UnitProfileKinetic, StressAboutTheKernelVelocityAtEachParticle) {
         (a.mass * a.vx * wa + b.mass * (b.vx + u) * wab) / (a.mass * wa + b.mass * wab);
     const double vb =
         (b.mass * b.vx * wa + a.mass * (a.vx - u) * wab) / (b.mass * wa + a.mass * wab);
-    EXPECT_NEAR(v[0], va, 1e-15);
-    EXPECT_NEAR(v[1], vb, 1e-15);
+    // The discretised kernel is within d of psi at both distances (no node pair near the
+    // cutoff), so V moves by at most d sum m |v - V| / (sum m psi - d sum m).
+    const double d = dem::analysis::pointErrorBound(k, fine.spacing());
+    const double ma = a.mass, mb = b.mass;
+    const double tol_a = d * (ma * std::fabs(a.vx - va) + mb * std::fabs(b.vx + u - va)) /
+                         (ma * wa + mb * wab - d * (ma + mb));
+    const double tol_b = d * (mb * std::fabs(b.vx - vb) + ma * std::fabs(a.vx - u - vb)) /
+                         (mb * wa + ma * wab - d * (ma + mb));
+    EXPECT_NEAR(v[0], va, tol_a);
+    EXPECT_NEAR(v[1], vb, tol_b);
+    std::printf("V_x at the disks: off by %.3g and %.3g (bounds %.3g, %.3g)\n", v[0] - va,
+                v[1] - vb, tol_a, tol_b);
+    // The kinetic stress about these V's integrates to the exact sum: deposits keep the total.
     const auto s = profileOf({f}, 1.0, 48);
     const dem::StressTensor total = integral(s.kineticStress(), s.grid().spacing());
-    const double dax = a.vx - va, dbx = b.vx - vb;
+    const double dax = a.vx - v[0], dbx = b.vx - v[1];
     dem::StressTensor expected;
     expected.xx = -(a.mass * dax * dax + b.mass * dbx * dbx) / lx;
     expected.yy = -(a.mass * a.vy * a.vy + b.mass * b.vy * b.vy) / lx;
@@ -218,14 +306,15 @@ TEST(UnitProfileContact, IntegralIsTheVirialStressAcrossTheBoundaryToo) {
             mean += t.xy / static_cast<double>(cells);
         EXPECT_NEAR(mean, expected.xy / ly, 1e-17);
     }
-    // The boundary pair alone: its stress lies within c of its segment, [7.8 - c, 8.3 + c]
-    // folded, and nowhere else.
+    // The boundary pair alone: its stress lies within c + h_f (its end nodes) of its segment,
+    // [7.8 - c, 8.3 + c] folded, and nowhere else: no cell whose centre is h / 2 beyond.
     dem::Frame g = f;
     g.pairs = std::vector<dem::FramePair>{(*f.pairs)[1]};
     const auto s = profileOf({g}, 0.8, 80);
+    const double reach = 2.4 + FineGrid::of(s.grid(), 0.8).spacing() + 0.5 * s.grid().spacing();
     for (std::size_t k = 0; k < 80; ++k) {
         const double y = s.grid().centre(k);
-        const bool reached = y > 7.8 - 2.4 - 0.1 || y < 0.3 + 2.4 + 0.1;
+        const bool reached = y > 7.8 - reach || y < 0.3 + reach;
         if (!reached) {
             EXPECT_EQ(magnitude(s.contactStress()[k]), 0.0) << y;
         }
@@ -311,26 +400,61 @@ AliasingBound aliasingBound(double w, double h, double a) {
 
 TEST(UnitProfileAffine, IncommensurateLatticeWithinTheKernelsAliasingBound) {
     // Layers 0.9 apart on 23 cells of 0.391: the Gaussian cut at 3w leaves the lattice's
-    // periodicity in phi and V_x at the level its Fourier transform allows.
+    // periodicity in phi and V_x at the level its Fourier transform allows (for the exact cell
+    // averages), and the fine grid moves each cell's value from the exact one by at most the
+    // fraction bound eps times the particles that reach the cell.
     const double lx = 3.0, ly = 9.0, rate = 0.02, a = 0.9;
-    const auto s = profileOf({affineLattice(lx, ly, a, rate, 0.1)}, 1.0, 23);
-    const AliasingBound bound = aliasingBound(1.0, s.grid().spacing(), a);
+    const dem::Frame f = affineLattice(lx, ly, a, rate, 0.1);
+    const auto s = profileOf({f}, 1.0, 23);
+    const GaussianKernel kernel(1.0);
+    const double h = s.grid().spacing(), hf = FineGrid::of(s.grid(), 1.0).spacing();
+    const double eps = dem::analysis::fractionErrorBound(kernel, hf);
+    const AliasingBound bound = aliasingBound(1.0, h, a);
     ASSERT_LT(bound.density, 0.01);
-    const double phi = 3.0 * std::numbers::pi * 0.09 / (lx * a);
-    double worst_phi = 0.0, worst_v = 0.0;
+    const double phi = 3.0 * std::numbers::pi * 0.09 / (lx * a), u = f.shear_velocity;
+    const dem::Particles& p = f.particles;
+    double worst_phi = 0.0, worst_v = 0.0, disc_phi = 0.0, disc_v = 0.0;
     for (std::size_t k = 0; k < 23; ++k) {
         const double y = s.grid().centre(k);
+        const double e0 = s.grid().edge(static_cast<std::int64_t>(k)), e1 = e0 + h;
+        // The exact cell averages, images t = -1, 0, 1 moving with vx + t u.
+        double area = 0.0, mass = 0.0, momentum = 0.0, reached_area = 0.0;
+        std::vector<std::pair<double, double>> reached; // (mass, velocity)
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (int t = -1; t <= 1; ++t) {
+                const double yi = p.y[i] + t * ly, vi = p.vx[i] + t * u;
+                const double frac = kernel.cumulative(e1 - yi) - kernel.cumulative(e0 - yi);
+                const double ai = std::numbers::pi * p.radius[i] * p.radius[i];
+                area += ai * frac;
+                mass += p.mass[i] * frac;
+                momentum += p.mass[i] * vi * frac;
+                if (std::fabs(yi - y) < kernel.cutoff() + 0.5 * h + hf) {
+                    reached_area += ai;
+                    reached.emplace_back(p.mass[i], vi);
+                }
+            }
+        const double phi_exact = area / (lx * h), v_exact = momentum / mass;
+        double spread = 0.0;
+        for (const auto& [m, v] : reached)
+            spread += m * std::fabs(v - v_exact);
+        const double tol_phi = eps * reached_area / (lx * h);
+        const double tol_v = eps * spread / (s.massDensity()[k] * lx * h);
+        EXPECT_LE(std::fabs(s.packingFraction()[k] - phi_exact), tol_phi) << y;
+        EXPECT_LE(std::fabs(s.velocity()[k] - v_exact), tol_v) << y;
+        disc_phi = std::max(disc_phi, tol_phi / phi);
+        disc_v = std::max(disc_v, tol_v / rate);
         worst_phi = std::max(worst_phi, std::fabs(s.packingFraction()[k] / phi - 1.0));
         worst_v = std::max(worst_v, std::fabs(s.velocity()[k] - rate * (y - 0.5 * ly)) / rate);
     }
-    EXPECT_LE(worst_phi, bound.density);
-    EXPECT_LE(worst_v, bound.velocity);
+    EXPECT_LE(worst_phi, bound.density + disc_phi);
+    EXPECT_LE(worst_v, bound.velocity + disc_v);
     double mean_rate = 0.0;
     for (double g : s.shearRate())
         mean_rate += g / 23.0;
     EXPECT_NEAR(mean_rate, rate, 1e-15); // central differences telescope to u / ly
-    std::printf("aliasing: phi %.3g (bound %.3g), V_x %.3g d0 (bound %.3g)\n", worst_phi,
-                bound.density, worst_v, bound.velocity);
+    std::printf("aliasing: phi %.3g (bound %.3g + fine grid %.3g), V_x %.3g d0 (bound %.3g + fine "
+                "grid %.3g)\n",
+                worst_phi, bound.density, disc_phi, worst_v, bound.velocity, disc_v);
 }
 
 TEST(UnitProfileBands, WidthsOfTheBandsThatCarryTheJump) {
