@@ -6,11 +6,14 @@ implementation.
   part of sigma_xy(y) equals the window mean, over the same frames, of the stored contact shear
   stress (shear_stress - shear_stress_kinetic) to round-off: the branch-vector spreading keeps the
   virial exactly, the Lees-Edwards images included.
-* rho(y), phi(y) and V_x(y) equal the cell averages of the Gaussian kernel (width w, cut at 3w)
-  computed here with numpy from the frames (h5py), images moving with vx -+ shear_velocity; the
-  y-mean of phi is the run's packing fraction and that of dV_x/dy the shear rate; the kinetic part
-  is -(1/A) sum m (vx - V_x(y_i)) vy with V_x(y_i) the kernel's point value at the particle, which
-  differs from the run's kinetic stress (V_x binned in 2 d0 slabs) by a printed amount.
+* rho(y), phi(y), V_x(y) and sigma_xy_kinetic(y) equal the README's definition computed here
+  with numpy from the frames (h5py): the particles assigned to the fine nodes y_a = ylo + a h_f
+  (h_f = h / ceil(16 h / w)) by linear weights (np.add.at), each node spread into the cells by the
+  exact cell fractions of the Gaussian kernel (width w, cut at 3w; a dense node-to-cell matrix
+  from erf, images moving with vx -+ shear_velocity), V_x at a particle the linear interpolant of
+  the nodes' point sums (a dense node-to-node matrix of psi); the y-mean of phi is the run's
+  packing fraction and that of dV_x/dy the shear rate; the kinetic part's y-mean differs from the
+  run's kinetic stress (V_x binned in 2 d0 slabs) by a printed amount.
 * The checks: sigma_xy_uniformity is std/|mean| of the profile; the band widths are consistent.
 * --csv rows, --width/--points, several files; bad input: a window without frames, a bad width or
   point count, a file without pairs (null stress with a note; --require-pairs refuses it).
@@ -46,9 +49,20 @@ def density(u, w):
     return np.where(np.abs(u) < CUT * w, np.exp(-0.5 * (u / w) ** 2) / (math.sqrt(2 * math.pi) * w * e), 0.0)
 
 
+def cic(y, ylo, hf, nodes):
+    """Linear weights of points y on the fine nodes: (node, image, weight) arrays for the two
+    line nodes floor(t), floor(t) + 1, t = (y - ylo) / hf; image = line node // nodes."""
+    t = (y - ylo) / hf
+    s = np.floor(t)
+    f = t - s
+    line = np.stack([s, s + 1.0]).astype(np.int64)
+    weight = np.stack([1.0 - f, f])
+    return line % nodes, line // nodes, weight
+
+
 def reference(path, window, w, n):
-    """rho, jx, phi (window-summed), the kinetic xy mean and the stored contact and kinetic
-    shear stress, over the frames of the window."""
+    """rho, jx, phi and the kinetic sigma_xy profiles (window-summed), the kinetic xy mean and the
+    stored contact and kinetic shear stress, over the frames of the window."""
     with h5py.File(path, "r") as f:
         steps = f["observables/strain/step"][()]
         strain = dict(zip(steps, f["observables/strain/value"][()]))
@@ -61,7 +75,7 @@ def reference(path, window, w, n):
         radius = 0.5 * f["particles/all/diameter"][()]
         g = f["particles/all"]
         ylo = g["box"].attrs["origin_y"]
-        acc = {"rho": 0.0, "jx": 0.0, "phi": 0.0}
+        acc = {"rho": 0.0, "jx": 0.0, "phi": 0.0, "kxy": 0.0}
         kinetic, contact, stored_kinetic = [], [], []
         for k in frames:
             edges = g["box/edges/value"][k]
@@ -70,19 +84,37 @@ def reference(path, window, w, n):
             pos, vel = g["position/value"][k], g["velocity/value"][k]
             y, vx, vy = pos[:, 1], vel[:, 0], vel[:, 1]
             h = ly / n
+            per = math.ceil(16.0 * h / w * (1 - 1e-12))
+            nodes = n * per
+            hf = ly / nodes
+            ya = ylo + hf * np.arange(nodes)
             e = ylo + h * np.arange(n + 1)
-            for t in (-1, 0, 1):  # the image at y + t ly moves with vx + t u
-                frac = np.diff(cumulative(e[None, :] - (y[:, None] + t * ly), w), axis=1)
-                acc["rho"] = acc["rho"] + (m[:, None] * frac).sum(0) / (lx * h)
-                acc["jx"] = acc["jx"] + (m[:, None] * (vx + t * u)[:, None] * frac).sum(0) / (lx * h)
-                acc["phi"] = acc["phi"] + ((math.pi * radius ** 2)[:, None] * frac).sum(0) / (lx * h)
-            wsum = np.zeros(len(y))
-            msum = np.zeros(len(y))
-            for t in (-1, 0, 1):
-                ker = m[None, :] * density(y[:, None] - (y[None, :] + t * ly), w)
-                wsum += ker.sum(1)
-                msum += (ker * (vx + t * u)[None, :]).sum(1)
-            v_at = msum / wsum
+            node, image, weight = cic(y, ylo, hf, nodes)
+
+            def deposit(q, shift=None):
+                """q per particle onto the nodes; shift: q's change per image (momentum)."""
+                d = np.zeros(nodes)
+                val = q[None, :] * weight if shift is None else (q[None, :] - image * shift[None, :]) * weight
+                np.add.at(d, node.ravel(), val.ravel())
+                return d
+
+            dm, dmv = deposit(m), deposit(m * vx, m * u)
+            darea = deposit(math.pi * radius ** 2)
+            images = range(-3, 4)
+            # node -> cell: cell[t][k, a] = the exact fraction of node a's image t in cell k
+            cell = {t: np.diff(cumulative(e[:, None] - (ya[None, :] + t * ly), w), axis=0) for t in images}
+            acc["rho"] = acc["rho"] + sum(cell[t] @ dm for t in images) / (lx * h)
+            acc["jx"] = acc["jx"] + sum(cell[t] @ (dmv + t * u * dm) for t in images) / (lx * h)
+            acc["phi"] = acc["phi"] + sum(cell[t] @ darea for t in images) / (lx * h)
+            # node -> node point sums, then interpolated to the particles
+            point = {t: density(ya[:, None] - (ya[None, :] + t * ly), w) for t in images}
+            r_node = sum(point[t] @ dm for t in images)
+            j_node = sum(point[t] @ (dmv + t * u * dm) for t in images)
+            r_at = (weight * r_node[node]).sum(0)
+            j_at = (weight * (j_node[node] + image * u * r_node[node])).sum(0)
+            v_at = j_at / r_at
+            dkxy = deposit(-m * (vx - v_at) * vy)
+            acc["kxy"] = acc["kxy"] + sum(cell[t] @ dkxy for t in images) / (lx * h)
             kinetic.append(-np.sum(m * (vx - v_at) * vy) / (lx * ly))
             s = fsteps[k]
             contact.append(stress[s] - kin[s])
@@ -111,10 +143,11 @@ def main():
     check(rec["frames"] == len(frames) and rec["window"] == [0.2, 0.5],
           f"the window is the run's own: {len(frames)} frames")
     nf = len(frames)
-    for name, mine in (("rho", ref["rho"] / nf), ("phi", ref["phi"] / nf), ("V_x", ref["jx"] / ref["rho"])):
+    for name, mine in (("rho", ref["rho"] / nf), ("phi", ref["phi"] / nf), ("V_x", ref["jx"] / ref["rho"]),
+                       ("sigma_xy_kinetic", ref["kxy"] / nf)):
         got = np.asarray(rec[name])
         err = np.max(np.abs(got - mine)) / np.max(np.abs(mine))
-        check(err < 1e-10, f"{name}(y) equals numpy's cell averages of the kernel (relative {err:.2g})")
+        check(err < 1e-12, f"{name}(y) equals numpy's fine-grid cell averages of the kernel (relative {err:.2g})")
     check(abs(rec["mean"]["phi"] - 0.80) < 1e-12, f"the y-mean of phi is the run's phi ({rec['mean']['phi']:.15f})")
     check(abs(rec["mean"]["shear_rate"] - rate) < 1e-12 * rate,
           f"the y-mean of dV_x/dy is the shear rate ({rec['mean']['shear_rate']:.15g})")
@@ -123,7 +156,7 @@ def main():
           f"y-mean of sigma_xy_contact {got:.12g} = the frames' stored contact shear stress {contact:.12g} "
           f"(relative {abs(got - contact) / abs(contact):.2g})")
     got = rec["mean"]["sigma_xy_kinetic"]
-    check(abs(got - kinetic) < 1e-9 * max(abs(kinetic), 1e-12),
+    check(abs(got - kinetic) < 1e-12 * max(abs(kinetic), 1e-12),
           f"y-mean of sigma_xy_kinetic {got:.6g} = numpy's about the kernel velocity at each particle; "
           f"the run's (2 d0 slabs) is {stored_kinetic:.6g}")
     check(rec["mean"]["sigma_xy"] > 0 and abs(rec["mean"]["sigma_xy"] - rec["mean"]["sigma_xy_contact"]
