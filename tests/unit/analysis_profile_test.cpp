@@ -232,6 +232,19 @@ TEST(UnitProfileSingleParticle, DensitiesIntegrateAndWrapWithTheVelocityJump) {
     EXPECT_NEAR(kxx, 0.0, 1e-15);
     EXPECT_NEAR(kyy, -d.mass * d.vy * d.vy / lx, 1e-15);
     EXPECT_FALSE(s.hasContactStress());
+    // Between the last node and the top (h_f = 1/16), the disk's weight on node 0 is its image a
+    // period below, moving with vx - u, which the cells near the top see as vx again.
+    Disk e = d;
+    e.y = 9.98;
+    const auto t = profileOf({makeFrame(lx, ly, 1.2, u, {e})}, 1.0, 40);
+    for (std::size_t k = 0; k < 40; ++k) {
+        const double y = t.grid().centre(k);
+        if (y < 2.9) {
+            EXPECT_NEAR(t.velocity()[k], e.vx - u, 1e-15) << y;
+        } else if (y > 7.1) {
+            EXPECT_NEAR(t.velocity()[k], e.vx, 1e-15) << y;
+        }
+    }
 }
 
 TEST(UnitProfileKinetic, StressAboutTheKernelVelocityAtEachParticle) {
