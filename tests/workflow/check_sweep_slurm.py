@@ -1,8 +1,8 @@
 """The sweep workflow through a real one-node Slurm cluster on this machine: munged, slurmctld and
 slurmd (Debian `munge` and `slurm-wlm`) started as root with a generated slurm.conf in a temporary
-folder (no accounting: no slurmdbd), a tiny sweep (N = 256, two rates, strain 0.2 in two segments
+folder (no accounting: no slurmdbd), a tiny sweep (N = 256, two rates, strain 0.04 in two segments
 each, a 0.5 s time limit per job so that segments are stopped by SIGTERM and continued by
-Snakemake's retries, each retry a new Slurm job) submitted with Snakemake's --slurm executor and
+Snakemake's retries, which the job step's Snakemake runs inside the same Slurm job) submitted with Snakemake's --slurm executor and
 the profile's settings, its products checked, a second invocation found to do no work; the
 daemons are stopped and the folder removed at the end. Where the daemons cannot run (not root, a
 package missing, a daemon that does not start), it prints a SKIP line and exits with 77 (ctest's
@@ -122,6 +122,16 @@ PartitionName=debug Nodes={host} Default=YES MaxTime=INFINITE State=UP
         return f"the node did not come up within 60 s ({s.stdout.strip() or s.stderr.strip()}): {logs}"
 
     def stop(self):
+        if "slurmctld" in self.pids:  # this cluster's jobs (SLURM_CONF names it), then the daemons
+            try:
+                run(["scancel", "--full", "--user", self.env["USER"]], timeout=30, env=self.env)
+                for _ in range(30):
+                    q = run(["squeue", "-h"], timeout=30, env=self.env)
+                    if q.returncode != 0 or not q.stdout.strip():
+                        break
+                    time.sleep(1)
+            except subprocess.TimeoutExpired:
+                pass
         for name in ("slurmd", "slurmctld", "munged"):
             pidfile = self.pids.get(name)
             if not pidfile or not os.path.exists(pidfile):
@@ -138,8 +148,14 @@ PartitionName=debug Nodes={host} Default=YES MaxTime=INFINITE State=UP
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+def stop_on(sig, _frame):
+    raise SystemExit(f"stopped by signal {sig}")  # so that the daemons are stopped (finally)
+
+
 def main():
     t = setup(__doc__, "Sweep on Slurm", source=True)
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(sig, stop_on)
     cluster = Cluster()
     try:
         why = cluster.start()
@@ -153,16 +169,20 @@ def main():
         sweep = write_sweep(
             os.path.join(t.work, "tiny.yaml"), os.path.join(t.source, "workflow", "sweeps", "small.yaml"),
             name="tiny", bin=tools, results=results,
-            grid={"phi": [0.8], "attraction": [1.0e-3], "shear-rate": [1.0e-3, 5.0e-3], "N": 256, "seed": 1},
-            run={"strain": 0.2, "window-start": 0.1, "window-end": 0.2, "sample-interval": 100,
-                 "frame-strain": 0.05},
-            segment={"strain": 0.1, "hours": 0.1, "timeout": 0.5, "retries": 20},
+            # rate 1e-4: 80000 steps a segment, over a second even on a fast core, so that the
+            # 0.5 s limit stops each segment at least once
+            grid={"phi": [0.8], "attraction": [1.0e-3], "shear-rate": [1.0e-4, 5.0e-3], "N": 256, "seed": 1},
+            run={"strain": 0.04, "window-start": 0.02, "window-end": 0.04, "sample-interval": 100},
+            segment={"strain": 0.02, "hours": 0.1, "timeout": 0.5, "retries": 30},
             products=["stats", "table"])
         profile = os.path.join(t.source, "workflow", "profiles", "slurm")
         args = ["--profile", profile, "--default-resources", "slurm_partition=debug", "runtime=10",
                 "mem_mb=500", "--jobs", "4", "--latency-wait", "10"]
         t0 = time.time()
-        r = snakemake(t, sweep, *args, timeout=900)
+        try:
+            r = snakemake(t, sweep, *args, timeout=600)
+        except subprocess.TimeoutExpired:
+            r = subprocess.CompletedProcess([], 1, "", "timed out after 600 s")
         ok = t.check(r.returncode == 0, f"the tiny sweep through Slurm completes "
                                         f"({time.time() - t0:.0f} s)")
         if not ok:
@@ -173,9 +193,10 @@ def main():
         runs = sorted(glob.glob(f"{results}/runs/*.h5"))
         stopped = [w for w in runs if any(e["kind"] == "stopped" and e["detail"].get("signal") == 15
                                           for e in events(t, w))]
-        t.check(len(runs) == 2 and stopped,
+        retried = [f for f in slurm_logs if "Trying to restart job" in open(f).read()]
+        t.check(len(runs) == 2 and stopped and retried,
                 f"two runs, {len(stopped)} of them stopped by the 0.5 s limit inside a Slurm job "
-                f"and continued by a later one")
+                f"and continued by Snakemake's retry of the job ({len(retried)} Slurm jobs retried)")
         table = open(f"{results}/table.csv").read().splitlines() if os.path.exists(f"{results}/table.csv") else []
         t.check(len(table) == 3 and all(l.split(",")[-1] != "" for l in table[1:]),
                 "table.csv: two complete rows")
@@ -183,7 +204,10 @@ def main():
         t.check(len(stats) == 2, "the statistics of both points")
         before = {f: digest(f) for f in glob.glob(f"{results}/**/*", recursive=True)
                   if os.path.isfile(f) and not f.endswith(".log")}
-        r2 = snakemake(t, sweep, *args, timeout=300)
+        try:
+            r2 = snakemake(t, sweep, *args, timeout=300)
+        except subprocess.TimeoutExpired:
+            r2 = subprocess.CompletedProcess([], 1, "", "timed out")
         t.check(r2.returncode == 0 and "Nothing to be done" in r2.stdout + r2.stderr
                 and before == {f: digest(f) for f in before},
                 "a second invocation submits nothing and changes nothing")

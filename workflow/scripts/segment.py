@@ -64,10 +64,36 @@ def write_atomically(path, text):
     os.replace(tmp, path)
 
 
+def slurm_time_left():
+    """Seconds left to this Slurm job (squeue's %L), or None outside Slurm or when unknown."""
+    job = os.environ.get("SLURM_JOB_ID")
+    if not job:
+        return None
+    try:
+        out = subprocess.run(["squeue", "-h", "-j", job, "-o", "%L"], capture_output=True,
+                             text=True, timeout=30).stdout.strip()
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    days, _, rest = out.rpartition("-")
+    parts = rest.split(":")
+    if not parts or not all(p.isdigit() for p in parts) or (days and not days.isdigit()):
+        return None  # UNLIMITED, NOT_SET, INVALID
+    seconds = 0
+    for p in parts:
+        seconds = 60 * seconds + int(p)
+    return seconds + 86400 * int(days or 0)
+
+
 def run_limited(cmd, timeout, grace):
     """Runs cmd; SIGTERM after `timeout` s (or when this process gets SIGTERM/SIGINT), SIGKILL
     `grace` s later. Returns (exit status, output text, why it was stopped or None)."""
     say("run: " + " ".join(cmd))
+    left = slurm_time_left()
+    if left is not None and left - grace < timeout:
+        # A retry inside the same Slurm job (Snakemake's job step retries the rule) has only what
+        # is left of the allocation: stop before Slurm's own SIGTERM and SIGKILL.
+        timeout = max(1.0, left - grace)
+        say(f"{left} s left to Slurm job {os.environ['SLURM_JOB_ID']}: time limit {timeout:g} s")
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     stopped = {"why": None}
 
