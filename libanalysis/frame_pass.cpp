@@ -2,6 +2,7 @@
 
 #include "libdem/core/observables.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -33,6 +34,16 @@ FrameWindow frameWindow(const RunFileReader& file, double from, double to) {
     if (file.checkpointCount() > 0)
         w.shear_rate = file.checkpoint(file.checkpointCount() - 1).box.shearRate();
     return w;
+}
+
+std::size_t indexOfId(const Frame& frame, std::int64_t id) {
+    const std::vector<std::int64_t>& ids = frame.particles.id;
+    const auto it = std::lower_bound(ids.begin(), ids.end(), id);
+    if (it == ids.end() || *it != id)
+        throw std::invalid_argument("a pair names particle id " + std::to_string(id) +
+                                    ", which frame at step " + std::to_string(frame.step) +
+                                    " does not hold");
+    return static_cast<std::size_t>(it - ids.begin());
 }
 
 void requireFrames(const FrameWindow& w, const std::string& path) {

@@ -52,6 +52,10 @@ private:
     std::vector<FramePass*> passes_;
 };
 
+/// The storage index of particle `id` in `frame` (particles in ascending id order); throws
+/// std::invalid_argument naming the id and the frame's step when the frame does not hold it.
+std::size_t indexOfId(const Frame& frame, std::int64_t id);
+
 /// Throws std::runtime_error naming the file (`path`), the window and the strain range of the
 /// file's frames when `window` holds no frame.
 void requireFrames(const FrameWindow& window, const std::string& path);

@@ -19,14 +19,7 @@ void ContactDistributions::frame(const Frame& f, double) {
         throw std::invalid_argument("frame at step " + std::to_string(f.step) +
                                     " has no pairs (a file before schema 1.5)");
     const Particles& p = f.particles;
-    auto speciesOf = [&](std::int64_t id) {
-        const auto it = std::lower_bound(p.id.begin(), p.id.end(), id);
-        if (it == p.id.end() || *it != id)
-            throw std::invalid_argument("a pair names particle id " + std::to_string(id) +
-                                        ", which frame at step " + std::to_string(f.step) +
-                                        " does not hold");
-        return p.type[static_cast<std::size_t>(it - p.id.begin())];
-    };
+    auto speciesOf = [&](std::int64_t id) { return p.type[indexOfId(f, id)]; };
     double sum_fn = 0.0;
     std::size_t contacts = 0, shell = 0;
     for (const FramePair& e : *f.pairs) {

@@ -27,14 +27,7 @@ Observables frameObservables(const Frame& frame, double strain, int profile_bins
     LeesEdwardsBox box(frame.lx, frame.ly, rate, 1.0);
     box.setOrigin(frame.xlo, frame.ylo);
     box.setReference(0, frame.offset, 0.0); // the frame's offset, as the engine had it
-    auto indexOf = [&](std::int64_t id) {
-        const auto it = std::lower_bound(p.id.begin(), p.id.end(), id);
-        if (it == p.id.end() || *it != id)
-            throw std::invalid_argument("a pair names particle id " + std::to_string(id) +
-                                        ", which frame at step " + std::to_string(frame.step) +
-                                        " does not hold");
-        return static_cast<std::size_t>(it - p.id.begin());
-    };
+    auto indexOf = [&frame](std::int64_t id) { return indexOfId(frame, id); };
 
     Observables o;
     o.strain = strain;
@@ -73,26 +66,10 @@ Observables frameObservables(const Frame& frame, double strain, int profile_bins
     }
 
     // The kinetic stress about V_x(y) and the sums over particles, as the engine computes them.
-    const ParticleSums sums =
-        particleSums(p, frame.ylo, frame.ly, box.area(),
-                     profile_bins > 0 ? profile_bins : defaultProfileBins(frame.ly));
-    o.kinetic = sums.kinetic;
-    o.kinetic_energy = sums.kinetic_energy;
-    o.fluctuating_kinetic_energy = sums.fluctuating_kinetic_energy;
-    o.rotational_energy = sums.rotational_energy;
-    const double spin_sum = sums.spin_sum, torque_sq = sums.torque_sq;
-    o.total = o.kinetic;
-    for (const StressTensor& s : o.part) {
-        o.total.xx += s.xx;
-        o.total.yy += s.yy;
-        o.total.xy += s.xy;
-        o.total.yx += s.yx;
-    }
-    const double nd = static_cast<double>(n);
+    const int bins = profile_bins > 0 ? profile_bins : defaultProfileBins(frame.ly);
+    completeSample(o, particleSums(p, frame.ylo, frame.ly, box.area(), bins), n,
+                   2.0 * static_cast<double>(contacts), rate);
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    o.coordination = 2.0 * static_cast<double>(contacts) / nd;
-    o.torque_rms = std::sqrt(torque_sq / nd);
-    o.mean_spin_ratio = rate != 0.0 ? (spin_sum / nd) / (-0.5 * rate) : nan;
     o.torque_sign_correlation =
         contacts > 0 ? static_cast<double>(sign_sum) / static_cast<double>(contacts) : nan;
     return o;

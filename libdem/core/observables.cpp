@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dem {
 
@@ -96,6 +97,26 @@ ParticleSums particleSums(const Particles& p, double ylo, double ly, double area
     s.spin_sum = spin_sum;
     s.torque_sq = torque_sq;
     return s;
+}
+
+void completeSample(Observables& o, const ParticleSums& sums, std::size_t particles,
+                    double contact_ends, double rate) {
+    o.kinetic = sums.kinetic;
+    o.kinetic_energy = sums.kinetic_energy;
+    o.fluctuating_kinetic_energy = sums.fluctuating_kinetic_energy;
+    o.rotational_energy = sums.rotational_energy;
+    o.total = o.kinetic;
+    for (const StressTensor& s : o.part) {
+        o.total.xx += s.xx;
+        o.total.yy += s.yy;
+        o.total.xy += s.xy;
+        o.total.yx += s.yx;
+    }
+    const double nd = static_cast<double>(particles);
+    o.coordination = contact_ends / nd;
+    o.torque_rms = std::sqrt(sums.torque_sq / nd);
+    o.mean_spin_ratio = rate != 0.0 ? (sums.spin_sum / nd) / (-0.5 * rate)
+                                    : std::numeric_limits<double>::quiet_NaN();
 }
 
 } // namespace dem

@@ -6,6 +6,7 @@
 // (LAMMPS pxy = -sigma_xy). Units: kn/d0 (2D stress = force per length). The engine computes them
 // (engine/observe/measure.hpp); the run file stores them by the names below.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -61,6 +62,12 @@ struct ParticleSums {
 struct Particles;
 ParticleSums particleSums(const Particles& p, double ylo, double ly, double area, int bins,
                           const std::uint32_t* visit = nullptr);
+
+/// The rest of a sample once its virial parts are in `o`: the kinetic part and the energies from
+/// `sums`, the total stress as the sum of the five parts, z = contact_ends / N (each contact has
+/// two ends), tau_rms, and Omega = <omega_i> / (-rate/2) (NaN without shear).
+void completeSample(Observables& o, const ParticleSums& sums, std::size_t particles,
+                    double contact_ends, double rate);
 
 /// The series that gives each sample's strain (the first of observableNames()).
 inline constexpr const char* kStrainSeries = "strain";

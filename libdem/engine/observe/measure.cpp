@@ -55,26 +55,8 @@ Observables measure(const Particles& p, const LeesEdwardsBox& box, const Neighbo
     }
 
     // The kinetic stress about the local mean flow V_x(y), the energies, the spin and torque sums.
-    const ParticleSums sums = particleSums(p, box.ylo(), box.ly(), box.area(), profile.bins, visit);
-    o.kinetic = sums.kinetic;
-    o.kinetic_energy = sums.kinetic_energy;
-    o.fluctuating_kinetic_energy = sums.fluctuating_kinetic_energy;
-    o.rotational_energy = sums.rotational_energy;
-    const double spin_sum = sums.spin_sum, torque_sq = sums.torque_sq;
-
-    o.total = o.kinetic;
-    for (const auto& s : o.part) {
-        o.total.xx += s.xx;
-        o.total.yy += s.yy;
-        o.total.xy += s.xy;
-        o.total.yx += s.yx;
-    }
-
-    const double nd = static_cast<double>(n);
-    o.coordination = static_cast<double>(contacts) / nd;
-    o.torque_rms = std::sqrt(torque_sq / nd);
-    o.mean_spin_ratio = box.shearRate() != 0.0 ? (spin_sum / nd) / (-0.5 * box.shearRate())
-                                               : std::numeric_limits<double>::quiet_NaN();
+    completeSample(o, particleSums(p, box.ylo(), box.ly(), box.area(), profile.bins, visit), n,
+                   static_cast<double>(contacts), box.shearRate());
 
     // C_tau and the largest overlap: one more pass over the contacts, only on sample steps, in
     // parallel and in any order: the sign sum is an integer and the largest overlap a maximum,
