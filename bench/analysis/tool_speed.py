@@ -170,9 +170,11 @@ def main():
     ap.add_argument("--write-interval", type=int, default=5,
                     help="steps between frames (and samples) of the write-time runs")
     ap.add_argument("--no-tools", action="store_true", help="the write-time comparison alone")
-    ap.add_argument("--old-sim", default="/tmp/ciclone/build/tools/dem-sim")
+    ap.add_argument("--old-sim", default="",
+                    help="a dem-sim of schema 1.4 (without pairs) to compare the write time with")
     ap.add_argument("--corr-frames", type=int, default=3)
-    ap.add_argument("--workdir", default="/tmp/bench-helper/tool-speed")
+    ap.add_argument("--workdir", default="tool-speed-work",
+                    help="where the trajectory and the outputs go (default ./tool-speed-work)")
     ap.add_argument("--table", help="also write the table here (never replacing a file)")
     a = ap.parse_args()
     if a.table and os.path.exists(a.table):
