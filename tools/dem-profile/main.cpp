@@ -144,6 +144,8 @@ int main(int argc, char** argv) {
         }
         for (const std::string& path : files) {
             const dem::tool::OpenedRun run = dem::tool::openRun(path, args.window);
+            // A file holds pairs in all its frames or in none: refuse before reading any.
+            if (require_pairs) dem::tool::requirePairs(run, path, "--require-pairs");
             const double from = run.from, to = run.to;
             const dem::RunFileReader& file = run.file;
             const auto w = dem::analysis::frameWindow(file, from, to);
@@ -160,9 +162,6 @@ int main(int argc, char** argv) {
                     std::to_string(s.frames() - s.framesWithPairs()) + " of " +
                     std::to_string(s.frames()) +
                     " frames of the window hold no pairs (written before schema 1.5)";
-                if (require_pairs)
-                    throw std::runtime_error(path + ": " + what +
-                                             "; the contact stress needs them");
                 note = what + ": the contact stress and the fields that need it (p, sigma_xy, "
                               "sigma_xy_contact, sigma_yx, sigma_xx, sigma_yy) are null";
             }
