@@ -175,33 +175,44 @@ class Sweep:
         grid = c.get("grid")
         if grid is None:
             raise SweepError("grid: required (phi, attraction, shear-rate; N and seed optional)")
-        _check_keys("grid", grid, GRID_KEYS)
+        # A mapping is one Cartesian block; a list of mappings is the union of its blocks, for a
+        # grid that is not a product (a validation's few rates at one phi, many at another).
+        blocks = grid if isinstance(grid, list) else [grid]
+        if not blocks:
+            raise SweepError("grid: empty list: the grid has no points")
+        self.points, self.preparations = {}, {}
+        for i, block in enumerate(blocks):
+            self._read_block(f"grid[{i}]" if isinstance(grid, list) else "grid", block)
+
+    def _read_block(self, where, grid):
+        _check_keys(where, grid, GRID_KEYS)
         for k in ("phi", "attraction", "shear-rate"):
             if k not in grid:
-                raise SweepError(f"grid.{k}: required")
-        phis = [_number("grid.phi", v) for v in _list("grid.phi", grid["phi"])]
-        attractions = [_number("grid.attraction", v) for v in _list("grid.attraction", grid["attraction"])]
-        rates = [_number("grid.shear-rate", v) for v in _list("grid.shear-rate", grid["shear-rate"])]
-        ns = [_number("grid.N", v, integer=True) for v in _list("grid.N", grid.get("N", 8192))]
-        seeds = [_number("grid.seed", v, integer=True) for v in _list("grid.seed", grid.get("seed", 1))]
+                raise SweepError(f"{where}.{k}: required")
+        phis = [_number(f"{where}.phi", v) for v in _list(f"{where}.phi", grid["phi"])]
+        attractions = [_number(f"{where}.attraction", v)
+                       for v in _list(f"{where}.attraction", grid["attraction"])]
+        rates = [_number(f"{where}.shear-rate", v)
+                 for v in _list(f"{where}.shear-rate", grid["shear-rate"])]
+        ns = [_number(f"{where}.N", v, integer=True) for v in _list(f"{where}.N", grid.get("N", 8192))]
+        seeds = [_number(f"{where}.seed", v, integer=True)
+                 for v in _list(f"{where}.seed", grid.get("seed", 1))]
         for x in phis:
             if not 0 < x < 1:
-                raise SweepError(f"grid.phi: {x:g} out of range: the packing fraction lies in (0, 1)")
+                raise SweepError(f"{where}.phi: {x:g} out of range: the packing fraction lies in (0, 1)")
         for x in rates:
             if not 0 < x <= 0.1:
-                raise SweepError(f"grid.shear-rate: {x:g} out of range: a sweep's rate lies in "
+                raise SweepError(f"{where}.shear-rate: {x:g} out of range: a sweep's rate lies in "
                                  "(0, 0.1] sqrt(kn/m0)")
         for x in attractions:
             if not 0 <= x <= 0.1:
-                raise SweepError(f"grid.attraction: {x:g} out of range: a lies in [0, 0.1]")
+                raise SweepError(f"{where}.attraction: {x:g} out of range: a lies in [0, 0.1]")
         for x in ns:
             if x < 2:
-                raise SweepError(f"grid.N: {x}: must be at least 2")
+                raise SweepError(f"{where}.N: {x}: must be at least 2")
         for x in seeds:
             if x < 0:
-                raise SweepError(f"grid.seed: {x}: must be >= 0")
-
-        self.points, self.preparations = {}, {}
+                raise SweepError(f"{where}.seed: {x}: must be >= 0")
         for phi in phis:
             for a in attractions:
                 for rate in rates:
@@ -218,7 +229,7 @@ class Sweep:
             raise SweepError(
                 f"grid: two points would write the same file {name}.h5: "
                 f"(phi {other['phi']!r}, a {other['attraction']!r}, rate {other['shear-rate']!r}) and "
-                f"(phi {phi!r}, a {a!r}, rate {rate!r}); list each value once")
+                f"(phi {phi!r}, a {a!r}, rate {rate!r}); list each point once (each value once, in one grid block)")
         prep_rate = rate if self.preparation == "per-rate" else None
         prep = f"phi{tag(phi)}_N{n}_seed{seed}" + (f"_rate{tag(rate)}" if prep_rate else "")
         point["preparation"] = prep

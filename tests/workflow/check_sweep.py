@@ -94,6 +94,13 @@ def check_bad_sweeps(t, small):
          "grid.phi: 1.2 out of range"),
         ("two points, one file", dict(grid={"phi": [0.8, 0.80000000001], "attraction": [0],
                                             "shear-rate": [1e-3]}), "would write the same file"),
+        ("two grid blocks, one point", dict(grid=[{"phi": [0.8], "attraction": [0], "shear-rate": [1e-3]},
+                                                  {"phi": [0.8, 0.79], "attraction": [0],
+                                                   "shear-rate": [1e-3]}]), "would write the same file"),
+        ("a bad value in the second block", dict(grid=[{"phi": [0.8], "attraction": [0], "shear-rate": [1e-3]},
+                                                       {"phi": [0.8], "attraction": [0.5],
+                                                        "shear-rate": [1e-3]}]),
+         "grid[1].attraction: 0.5 out of range"),
     ]
     for what, changes, expect in cases:
         path = write_sweep(os.path.join(t.work, "bad.yaml"), small, **changes)
@@ -135,10 +142,11 @@ def check_paper_grid(t):
 def check_local_sweep(t, small):
     tools = os.path.join(t.build, "tools")
     results = os.path.join(t.work, "results")
-    # Pass 1: a time limit of 0.4 s per job and no retries: segments are stopped by SIGTERM
-    # (dem-sim checkpoints, exits 143, the job exits 75) and the invocation fails.
+    # Pass 1: a time limit of 0.2 s per job and no retries: segments are stopped by SIGTERM
+    # (dem-sim checkpoints, exits 143, the job exits 75) and the invocation fails. A segment at rate
+    # 1e-3 is 1e5 steps, about 0.6 s on a fast core: 0.2 s stops it whatever the machine.
     short = write_sweep(os.path.join(t.work, "short.yaml"), small, bin=tools, results=results,
-                        segment={"strain": 0.25, "hours": 0.25, "timeout": 0.4, "retries": 0})
+                        segment={"strain": 0.25, "hours": 0.25, "timeout": 0.2, "retries": 0})
     full = write_sweep(os.path.join(t.work, "small.yaml"), small, bin=tools, results=results,
                        segment={"strain": 0.25, "hours": 0.25, "retries": 2})
     # Preparations first, so that the short limit falls on the shear segments.
@@ -157,7 +165,7 @@ def check_local_sweep(t, small):
     logs = "".join(open(f).read() for f in glob.glob(f"{results}/logs/segments/*/*.log"))
     t.check(r1.returncode != 0 and stopped and "stopped by its time limit" in logs
             and "(Snakemake retries it) to continue with --restart" in logs,
-            f"pass 1 (0.4 s a job): segments stopped by SIGTERM with a checkpoint, the job failed "
+            f"pass 1 (0.2 s a job): segments stopped by SIGTERM with a checkpoint, the job failed "
             f"with its one line ({len(stopped)} run files stopped)")
     # Pass 2: the sweep's own limit; the stopped points continue from their checkpoints.
     t0 = time.time()

@@ -169,9 +169,11 @@ def main():
         sweep = write_sweep(
             os.path.join(t.work, "tiny.yaml"), os.path.join(t.source, "workflow", "sweeps", "small.yaml"),
             name="tiny", bin=tools, results=results,
-            # rate 1e-4: 80000 steps a segment, over a second even on a fast core, so that the
-            # 0.5 s limit stops each segment at least once
-            grid={"phi": [0.8], "attraction": [1.0e-3], "shear-rate": [1.0e-4, 5.0e-3], "N": 256, "seed": 1},
+            # rate 2e-5: 400000 steps a segment, about 2.5 s on a fast core (N = 256 runs at
+            # 1.6e8 particle-steps/s in cache), so that the 0.5 s limit stops each segment several
+            # times. (At rate 1e-4, 80000 steps took about 0.5 s: whether a segment was stopped
+            # was left to chance, and only the preparation was.)
+            grid={"phi": [0.8], "attraction": [1.0e-3], "shear-rate": [2.0e-5, 5.0e-3], "N": 256, "seed": 1},
             run={"strain": 0.04, "window-start": 0.02, "window-end": 0.04, "sample-interval": 100},
             segment={"strain": 0.02, "hours": 0.1, "timeout": 0.5, "retries": 30},
             products=["stats", "table"])
