@@ -109,6 +109,11 @@ add_test(NAME sweep_slurm
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/workflow/check_sweep_slurm.py ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/sweep-slurm)
 set_tests_properties(sweep_slurm PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# The validation rule's table (workflow/scripts/validation.py) on made-up products: no build.
+add_test(NAME validation_table
+         COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/workflow/check_validation_table.py
+                 ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/validation-table)
+set_tests_properties(validation_table PROPERTIES LABELS integration)
 add_test(NAME source_format
          COMMAND ${DEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py ${PROJECT_SOURCE_DIR})
 

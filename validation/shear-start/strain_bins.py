@@ -1,33 +1,73 @@
 #!/usr/bin/python3
-"""The shear-start comparison in strain bins of 2: for each run file given, dem-stats (sigma_xy,
-Omega, z, C_tau: window means with their blocking errors), dem-dist (the median of
-|omega_i|/(rate/2)) and dem-profile (the band widths w50 and w90 over ly, and the spread of
-sigma_yx(y), which momentum balance makes uniform in steady shear) over strain 0:2, 2:4, ..., 8:10;
-a markdown table on stdout.
+"""The shear-start comparison in strain bins: for each run file given, dem-stats (sigma_xy, Omega,
+z, C_tau: window means with their blocking errors), dem-dist (the median of |omega_i|/(rate/2),
+pooled over the bin's frames) and dem-profile (the band widths w50 and w90 over ly, and the spread
+of sigma_yx(y), which momentum balance makes uniform in steady shear), in strain bins (default
+0:2, 2:4, ..., 8:10); a markdown table on stdout, and with --csv the same numbers as a table for
+the workflow's `validation` rule. A run's start (rest or affine) is read from its file name.
 
-Usage: strain_bins.py BUILD_TOOLS_DIR RUN.h5 [RUN.h5 ...]
+Usage: strain_bins.py BUILD_TOOLS_DIR RUN.h5 [RUN.h5 ...] [--bins 5.5:6,6:8,8:10] [--csv OUT.csv]
 """
+import argparse
+import csv
 import json
 import os
 import subprocess
 import sys
 
-B = os.path.join(sys.argv[1], "")
-def tool(*a):
-    r = subprocess.run([B + a[0]] + list(a[1:]), capture_output=True, text=True)
-    if r.returncode: print(r.stderr); return None
+COLUMNS = ["start", "strain", "sigma_xy", "sigma_xy_error", "Omega", "Omega_error", "z", "z_error",
+           "C_tau", "C_tau_error", "blocks", "median_spin", "w50", "w90", "sigma_yx_spread", "file"]
+
+
+def tool(bin_dir, *args):
+    r = subprocess.run([os.path.join(bin_dir, args[0])] + list(args[1:]), capture_output=True,
+                       text=True)
+    if r.returncode:
+        sys.exit(f"strain_bins.py: {' '.join(args)}: {r.stderr.strip()}")
     return json.loads(r.stdout)[0]
-print("| start | strain | sigma_xy | Omega | z | C_tau | median abs(omega)/(rate/2) | w50/ly | w90/ly | sigma_yx spread |")
-print("|---|---|---|---|---|---|---|---|---|---|")
-for f in sys.argv[2:]:
-    start = "rest" if "rest" in f else "affine"
-    for lo in (0, 2, 4, 6, 8):
-        w = f"{lo}:{lo+2}"
-        s = tool("dem-stats", f, "--window", w)
-        d = tool("dem-dist", f, "--window", w)
-        p = tool("dem-profile", f, "--window", w)
-        if s is None or d is None or p is None: continue
-        o = s["observables"]
-        fmt = lambda k, n=3: f"{o[k]['mean']:.{n}g} ± {o[k]['error']:.1g}"
-        loc = p["checks"]["localization"]
-        print(f"| {start} | {w} | {fmt('shear_stress')} | {fmt('mean_spin_ratio')} | {fmt('coordination')} | {fmt('torque_sign_correlation')} | {d['spin_cdf']['median']:.3g} | {loc['w50_over_ly']:.2f} | {loc['w90_over_ly']:.2f} | {p['checks']['sigma_yx_uniformity']:.2f} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("bin")
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--bins", default="0:2,2:4,4:6,6:8,8:10")
+    ap.add_argument("--csv")
+    a = ap.parse_args()
+    rows = []
+    for f in a.runs:
+        start = "rest" if "rest" in os.path.basename(f) else "affine"
+        for w in a.bins.split(","):
+            s = tool(a.bin, "dem-stats", f, "--window", w)
+            d = tool(a.bin, "dem-dist", f, "--window", w)
+            p = tool(a.bin, "dem-profile", f, "--window", w)
+            o = s["observables"]
+            loc = p["checks"]["localization"]
+            rows.append({
+                "start": start, "strain": w,
+                "sigma_xy": o["shear_stress"]["mean"], "sigma_xy_error": o["shear_stress"]["error"],
+                "Omega": o["mean_spin_ratio"]["mean"], "Omega_error": o["mean_spin_ratio"]["error"],
+                "z": o["coordination"]["mean"], "z_error": o["coordination"]["error"],
+                "C_tau": o["torque_sign_correlation"]["mean"],
+                "C_tau_error": o["torque_sign_correlation"]["error"],
+                "blocks": o["shear_stress"]["blocks"], "median_spin": d["spin_cdf"]["median"],
+                "w50": loc["w50_over_ly"], "w90": loc["w90_over_ly"],
+                "sigma_yx_spread": p["checks"]["sigma_yx_uniformity"], "file": os.path.basename(f)})
+    print("| start | strain | sigma_xy [kn] | Omega | z | C_tau | median abs(omega)/(rate/2) | "
+          "w50/ly | w90/ly | sigma_yx spread |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        pm = lambda k: f"{r[k]:.3g} ± {r[k + '_error']:.1g}"
+        print(f"| {r['start']} | {r['strain']} | {pm('sigma_xy')} | {pm('Omega')} | {pm('z')} | "
+              f"{pm('C_tau')} | {r['median_spin']:.3g} | {r['w50']:.2f} | {r['w90']:.2f} | "
+              f"{r['sigma_yx_spread']:.2f} |")
+    if a.csv:
+        with open(a.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, COLUMNS)
+            w.writeheader()
+            w.writerows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,129 @@
+#!/usr/bin/python3
+"""workflow/scripts/validation.py (the `validation` rule) on made-up products whose answers are
+known: a Bagnold exponent fitted from stresses that follow rate^2 exactly and rate^1.5 exactly,
+flow curves that coincide, cohesive systems equal to and far from the dry ones, a collapsed and a
+non-collapsed strain bin, the splice into a markdown file between its markers (and the refusal of a
+file without them), and an incomplete run refused.
+
+Usage: check_validation_table.py SOURCE_DIR [--workdir DIR]
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checklist import setup  # noqa: E402
+
+OBS = ["shear_stress", "shear_stress_attractive", "coordination", "torque_rms", "mean_spin_ratio",
+       "torque_sign_correlation"]
+
+
+def row(phi, a, rate, sigma, rel=0.01, z=2.0, tau=1e-3, omega=1.0, ctau=0.1, att=0.0, complete=1):
+    r = {"phi": phi, "attraction": a, "shear-rate": rate, "N": 8192,
+         "file": f"runs/phi{phi:g}_a{a:g}_rate{rate:g}_N8192_seed1.h5", "window_start": 1,
+         "window_end": 5, "samples": 100, "complete": complete}
+    for name, v in zip(OBS, [sigma, att, z, tau, omega, ctau]):
+        r[name], r[f"{name}_error"], r[f"{name}_blocks"] = v, abs(v) * rel or 1e-12, 20
+    return r
+
+
+def write_table(path, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
+def main():
+    t = setup(__doc__, "Validation table", build=False, source=True)
+    script = os.path.join(t.source, "workflow", "scripts", "validation.py")
+    rates = [5e-4, 1e-3, 2e-3, 5e-3]
+    rows = [row(0.75, 0, g, 3.0 * g ** 2) for g in rates]
+    rows += [row(0.77, 0, g, 5.0 * g ** 2) for g in rates]
+    rows += [row(0.79, 0, g, 0.1 * g ** 1.5) for g in rates]
+    # phi 0.81: the attractions within 0.5 % of the dry stress
+    rows += [row(0.81, a, g, 1e-2 * (1 + 0.005 * (a > 0))) for a in (0, 1e-5, 1e-3) for g in (1e-3, 5e-3)]
+    # phi 0.75, rate 5e-3: a = 1e-5 equal to dry; a = 1e-3 at z 3 against 2
+    rows += [row(0.75, 1e-5, 5e-3, 3.0 * 5e-3 ** 2), row(0.75, 1e-3, 5e-3, 3.0 * 5e-3 ** 2, z=3.0, att=1e-5)]
+    table = os.path.join(t.work, "table.csv")
+    write_table(table, rows)
+    bins = os.path.join(t.work, "bins.csv")
+    with open(bins, "w", newline="") as f:
+        w = csv.DictWriter(f, ["start", "strain", "sigma_xy", "sigma_xy_error", "Omega", "Omega_error",
+                               "z", "z_error", "median_spin", "w90"])
+        w.writeheader()
+        w.writerow(dict(start="rest", strain="6:8", sigma_xy=3e-5, sigma_xy_error=1e-6, Omega=0.6,
+                        Omega_error=0.01, z=2.1, z_error=0.01, median_spin=0.8, w90=0.12))
+        w.writerow(dict(start="affine", strain="8:10", sigma_xy=5e-7, sigma_xy_error=1e-8, Omega=0.04,
+                        Omega_error=0.01, z=2.0, z_error=0.01, median_spin=0.06, w90=0.9))
+    profiles = os.path.join(t.work, "profiles")
+    os.makedirs(profiles)
+    for r in rows:
+        name = os.path.splitext(os.path.basename(r["file"]))[0]
+        w90 = 0.3 if r["phi"] == 0.81 and r["attraction"] == 1e-3 and r["shear-rate"] == 1e-3 else 0.9
+        with open(os.path.join(profiles, name + ".json"), "w") as f:
+            json.dump([{"checks": {"localization": {"w90_over_ly": w90}}}], f)
+    doc = os.path.join(t.work, "doc.md")
+    with open(doc, "w") as f:
+        f.write("# before\n\n<!-- BEGIN reproduction -->\nold\n<!-- END reproduction -->\n\nafter\n")
+    out = os.path.join(t.work, "section.md")
+    r = subprocess.run(["/usr/bin/python3", script, "--table", table, "--profiles", profiles,
+                        "--collapse", bins, "--out", out, "--splice", doc],
+                       capture_output=True, text=True)
+    t.check.require(r.returncode == 0, "validation.py runs on the made-up products", r.stderr)
+    text = open(out).read()
+    lines = {l.split("|")[1].strip(): l for l in text.splitlines() if l.startswith("| ")}
+
+    def cell(statement, k):
+        return lines[statement].split("|")[k].strip() if statement in lines else ""
+
+    for phi, expo in ((0.75, "2.000"), (0.77, "2.000")):
+        t.check(cell(f"Bagnold exponent, dry, phi = {phi:g}", 3).startswith(expo + " ± ")
+                and cell(f"Bagnold exponent, dry, phi = {phi:g}", 4).startswith("agrees"),
+                f"sigma = c rate^2 at phi {phi}: exponent {expo}, agrees "
+                f"({cell(f'Bagnold exponent, dry, phi = {phi:g}', 3)[:20]})")
+    t.check(cell("Bagnold exponent, dry, phi = 0.79", 3).startswith("1.500 ± ")
+            and cell("Bagnold exponent, dry, phi = 0.79", 4).startswith("differs: -0.50"),
+            "sigma = c rate^1.5 at phi 0.79: exponent 1.500, differs by -0.50")
+    c = cell("flow curves coincide, phi = 0.81, rate 0.001", 4)
+    t.check(c.startswith("coincide") and "0.5 %" in c, f"phi 0.81: coincide within 0.5 % ({c})")
+    conv = cell("high rates: a = 1e-05 against dry, phi = 0.75, rate 0.005", 4)
+    far = cell("high rates: a = 0.001 against dry, phi = 0.75, rate 0.005", 4)
+    t.check(conv.startswith("converged") and far.startswith("not converged")
+            and "z 3 ± 0.03 (dry 2 ± 0.02, +50 %)" in lines.get(
+                "high rates: a = 0.001 against dry, phi = 0.75, rate 0.005", ""),
+            f"high rates: a = 1e-5 converged, a = 1e-3 (z +50 %) not ({conv[:30]}; {far[:40]})")
+    t.check(cell("attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate 0.005", 3).endswith(
+        f"{1e-5 / (3 * 5e-3 ** 2):.3g} ± 0.002"), "the attractive share (0.133, relative errors 1 % and 1 %) of sigma_xy with its error")
+    rest = cell("collapse, phi = 0.75, a = 1e-3, rate 2e-4, start rest, strain 6:8", 4)
+    aff = cell("collapse, phi = 0.75, a = 1e-3, rate 2e-4, start affine, strain 8:10", 4)
+    t.check(rest.startswith("no collapse by strain 8: Omega 12 times") and aff == "collapsed",
+            f"the collapse bins: Omega 0.6 is no collapse, Omega 0.04 at 1e-2 of the plateau is ({rest[:40]})")
+    loc = [l for s, l in lines.items() if s.startswith("localisation")]
+    t.check(len(loc) == 1 and "banded: phi0.81_a0.001_rate0.001_N8192_seed1 (0.30)" in loc[0],
+            "the one banded run is named")
+    spliced = open(doc).read()
+    t.check(spliced.startswith("# before\n\n<!-- BEGIN reproduction -->") and spliced.endswith(
+        "<!-- END reproduction -->\n\nafter\n") and "\nold\n" not in spliced and text.strip() in spliced,
+        "the section replaces the old one between the markers; the rest of the file is kept")
+    plain = os.path.join(t.work, "plain.md")
+    with open(plain, "w") as f:
+        f.write("no markers\n")
+    r = subprocess.run(["/usr/bin/python3", script, "--table", table, "--out", out, "--splice", plain],
+                       capture_output=True, text=True)
+    t.check(r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1 and "plain.md" in r.stderr
+            and open(plain).read() == "no markers\n" and open(out).read() == text,
+            f"a file without the markers: one line naming it, exit 1, it and --out unchanged ({r.stderr.strip()})")
+    rows[0]["complete"] = 0
+    write_table(table, rows)
+    r = subprocess.run(["/usr/bin/python3", script, "--table", table, "--out", out],
+                       capture_output=True, text=True)
+    t.check(r.returncode == 1 and "not complete" in r.stderr and "phi0.75_a0_rate0.0005" in r.stderr,
+            f"an incomplete run refused, named ({r.stderr.strip()})")
+    return t.finish()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

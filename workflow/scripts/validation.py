@@ -1,0 +1,329 @@
+#!/usr/bin/python3
+"""The reproduction table of docs/validation.md from a validation sweep's products.
+
+    validation.py --table results/validation/table.csv --profiles results/validation/profiles
+                  --collapse validation/shear-start/collapse-bins.csv --out SECTION.md
+                  [--splice docs/validation.md] [--products DIR]
+
+Reads dem-collect's table (window means, blocking errors, blocks), dem-profile's JSON of each point
+(the band widths) and the strain bins of the collapse runs (validation/shear-start/strain_bins.py
+--csv), and writes the section: for each of the paper's statements, its value, ours with the error
+and how it was computed, and a verdict. --splice puts the section into a markdown file between the
+lines `<!-- BEGIN reproduction -->` and `<!-- END reproduction -->` (the rest of the file is kept as
+it is; a file without both markers is refused). --products copies the table, the section and the
+--copy files (per-point statistics and figures, into DIR/stats and DIR/figures) into DIR: the small
+products a commit keeps (not the run files).
+
+Errors are standard errors of the window mean by blocking (dem-stats); an error whose blocking
+found no plateau is a lower bound. A fitted exponent's error is the
+weighted least-squares standard error, scaled by sqrt(chi^2/dof) where that exceeds 1.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import sys
+
+BEGIN, END = "<!-- BEGIN reproduction -->", "<!-- END reproduction -->"
+PAPER_BAGNOLD = 2.0
+PAPER_PLATEAU = 5.6e-5  # sigma_xy at phi 0.75, a = 1e-3, rate 5e-6 (the paper's stress budget)
+
+
+def fail(msg):
+    print(f"validation.py: error: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def read_table(path):
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+    if not rows:
+        fail(f"{path}: no rows")
+    for r in rows:
+        for k in ("phi", "attraction", "shear-rate", "N"):
+            if k not in r:
+                fail(f"{path}: no column '{k}' (not a dem-collect table?)")
+        if r.get("complete") != "1":
+            fail(f"{path}: the run {r['file']} is not complete")
+    return rows
+
+
+class Value:
+    """A window mean with its blocking error; `bound`: the error is a lower bound."""
+
+    def __init__(self, row, name):
+        self.mean = float(row[name])
+        self.error = float(row[f"{name}_error"])
+        self.blocks = int(float(row[f"{name}_blocks"]))
+
+    def fmt(self, digits=3):
+        return f"{self.mean:.{digits}g} ± {self.error:.1g}"
+
+
+def key(r):
+    return (round(float(r["phi"]), 6), float(r["attraction"]), float(r["shear-rate"]))
+
+
+def weighted_fit(xs, ys, sigmas):
+    """y = a x + b by weighted least squares: (a, err_a, chi2, dof)."""
+    w = [1.0 / s ** 2 for s in sigmas]
+    sw = sum(w)
+    sx = sum(wi * x for wi, x in zip(w, xs))
+    sy = sum(wi * y for wi, y in zip(w, ys))
+    sxx = sum(wi * x * x for wi, x in zip(w, xs))
+    sxy = sum(wi * x * y for wi, x, y in zip(w, xs, ys))
+    det = sw * sxx - sx * sx
+    a = (sw * sxy - sx * sy) / det
+    b = (sxx * sy - sx * sxy) / det
+    err = math.sqrt(sw / det)
+    chi2 = sum(wi * (y - a * x - b) ** 2 for wi, x, y in zip(w, xs, ys))
+    dof = len(xs) - 2
+    if dof > 0 and chi2 / dof > 1:
+        err *= math.sqrt(chi2 / dof)
+    return a, err, chi2, dof
+
+
+def bagnold(rows, out):
+    dry = [r for r in rows if float(r["attraction"]) == 0.0]
+    phis = sorted({key(r)[0] for r in dry if key(r)[0] < 0.8})
+    lines, fits = [], {}
+    for phi in phis:
+        pts = sorted((r for r in dry if key(r)[0] == phi), key=lambda r: key(r)[2])
+        pts = [r for r in pts if 5e-4 - 1e-12 <= key(r)[2] <= 5e-3 + 1e-12]
+        if len(pts) < 3:
+            continue
+        s = [Value(r, "shear_stress") for r in pts]
+        xs = [math.log(key(r)[2]) for r in pts]
+        ys = [math.log(v.mean) for v in s]
+        a, err, chi2, dof = weighted_fit(xs, ys, [v.error / v.mean for v in s])
+        fits[phi] = (a, err)
+        rates = ", ".join(f"{key(r)[2]:g}" for r in pts)
+        stresses = ", ".join(v.fmt() for v in s)
+        dev = (a - PAPER_BAGNOLD) / err
+        verdict = ("agrees (within 2 standard errors)" if abs(dev) <= 2 else
+                   f"differs: {a - PAPER_BAGNOLD:+.2f} ({dev:+.1f} standard errors)")
+        lines.append(f"| Bagnold exponent, dry, phi = {phi:g} | 2 | {a:.3f} ± {err:.2g} "
+                     f"(chi²/dof {chi2:.2g}/{dof}; rates {rates}; sigma_xy {stresses}) | {verdict} |")
+    out["bagnold"] = fits
+    return lines
+
+
+def coincidence(rows):
+    lines = []
+    for phi in sorted({key(r)[0] for r in rows if key(r)[0] >= 0.8}):
+        for rate in sorted({key(r)[2] for r in rows if key(r)[0] == phi}):
+            pts = sorted((r for r in rows if key(r)[0] == phi and key(r)[2] == rate),
+                         key=lambda r: key(r)[1])
+            if len(pts) < 2 or key(pts[0])[1] != 0.0:
+                continue
+            s = {key(r)[1]: Value(r, "shear_stress") for r in pts}
+            d = s[0.0]
+            spread = max(abs(v.mean - d.mean) / d.mean for v in s.values())
+            sig = max(abs(v.mean - d.mean) / math.hypot(v.error, d.error) for a, v in s.items() if a)
+            vals = "; ".join(f"a = {a:g}: {v.fmt()}" for a, v in s.items())
+            verdict = (f"coincide: the attractions move sigma_xy by at most {100 * spread:.1f} % "
+                       f"({sig:.1f} combined errors)")
+            lines.append(f"| flow curves coincide, phi = {phi:g}, rate {rate:g} | nearly coincide | "
+                         f"{vals} | {verdict} |")
+    return lines
+
+
+def convergence(rows):
+    """z, tau_rms, Omega, C_tau of the cohesive systems against the dry ones at phi 0.75."""
+    lines = []
+    names = [("coordination", "z"), ("torque_rms", "tau_rms"), ("mean_spin_ratio", "Omega"),
+             ("torque_sign_correlation", "C_tau")]
+    phi = 0.75
+    rates = sorted({key(r)[2] for r in rows if key(r)[0] == phi and key(r)[1] > 0})
+    for rate in rates:
+        pts = {key(r)[1]: r for r in rows if key(r)[0] == phi and key(r)[2] == rate}
+        if 0.0 not in pts:
+            continue
+        for a in sorted(x for x in pts if x > 0):
+            cells = []
+            worst = 0.0
+            for col, label in names:
+                v, d = Value(pts[a], col), Value(pts[0.0], col)
+                rel = (v.mean - d.mean) / abs(d.mean) if d.mean else float("nan")
+                sig = abs(v.mean - d.mean) / math.hypot(v.error, d.error)
+                worst = max(worst, sig)
+                cells.append(f"{label} {v.fmt()} (dry {d.fmt()}, {100 * rel:+.0f} %)")
+            verdict = ("converged (every difference within 2 combined errors)" if worst <= 2 else
+                       f"not converged: largest difference {worst:.1f} combined errors")
+            lines.append(f"| high rates: a = {a:g} against dry, phi = {phi:g}, rate {rate:g} | "
+                         f"converge to dry | {'; '.join(cells)} | {verdict} |")
+    return lines
+
+
+def attractive_share(rows):
+    lines = []
+    for r in sorted(rows, key=key):
+        phi, a, rate = key(r)
+        if a != 1e-3 or phi != 0.75:
+            continue
+        att, tot = Value(r, "shear_stress_attractive"), Value(r, "shear_stress")
+        share = att.mean / tot.mean
+        err = abs(share) * math.hypot(att.error / att.mean if att.mean else 0, tot.error / tot.mean)
+        lines.append(f"| attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate {rate:g} | "
+                     f"0.21 at rate 5e-6 (1.2e-5 of 5.6e-5) | {att.fmt()} of "
+                     f"{tot.fmt()}: {share:.3g} ± {err:.1g} | not the plateau: the paper's value "
+                     f"is at rates below 1e-4 (not run) |")
+    return lines
+
+
+def collapse(path):
+    if not path:
+        return []
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+    lines = []
+    for start in ("rest", "affine"):
+        bins = [r for r in rows if r["start"] == start]
+        if not bins:
+            continue
+        r = bins[-1]  # the last strain bin
+        omega, oerr = float(r["Omega"]), float(r["Omega_error"])
+        sxy, serr = float(r["sigma_xy"]), float(r["sigma_xy_error"])
+        if omega < 0.2 and sxy < 0.1 * PAPER_PLATEAU:
+            verdict = "collapsed"
+        else:
+            verdict = (f"no collapse by strain {r['strain'].split(':')[-1]}: Omega "
+                       f"{omega / 0.05:.0f} times the paper's, sigma_xy {sxy / PAPER_PLATEAU:.2g} "
+                       f"times the paper's plateau (the collapse would be about 0.01)")
+        lines.append(
+            f"| collapse, phi = 0.75, a = 1e-3, rate 2e-4, start {start}, strain {r['strain']} | "
+            f"sigma_xy about 1e-2 of the low-rate plateau ({PAPER_PLATEAU:g} at rate 5e-6), "
+            f"Omega about 0.05, median abs(omega)/(rate/2) about 0.06, z finite | "
+            f"sigma_xy {sxy:.3g} ± {serr:.1g}, Omega {omega:.3g} ± {oerr:.1g}, median "
+            f"{float(r['median_spin']):.3g}, z {float(r['z']):.3g} ± {float(r['z_error']):.1g}, "
+            f"w90 {float(r['w90']):.2f} ly | {verdict} |")
+    return lines
+
+
+def localisation(rows, folder):
+    """The band widths of every point: an affine start is meant to stay homogeneous."""
+    if not folder:
+        return []
+    w90 = {}
+    for r in rows:
+        name = os.path.splitext(os.path.basename(r["file"]))[0]
+        path = os.path.join(folder, name + ".json")
+        try:
+            with open(path) as f:
+                w90[name] = json.load(f)[0]["checks"]["localization"]["w90_over_ly"]
+        except (OSError, ValueError, KeyError, IndexError) as e:
+            fail(f"{path}: no band width ({e})")
+    banded = sorted(n for n, w in w90.items() if w < 0.7)
+    verdict = ("every run homogeneous" if not banded else
+               f"banded: {', '.join(f'{n} ({w90[n]:.2f})' for n in banded)}")
+    return [f"| localisation of the sweep's runs (w90/ly: the narrowest band with 90 % of the "
+            f"velocity jump; 0.9 for affine flow) | (not reported) | {min(w90.values()):.2f} to "
+            f"{max(w90.values()):.2f} over {len(w90)} runs | {verdict} |"]
+
+
+def plateaus(rows, folder):
+    """How many runs' sigma_xy errors found a blocking plateau (dem-stats JSON), or None."""
+    if not folder:
+        return None
+    found = 0
+    for r in rows:
+        path = os.path.join(folder, os.path.splitext(os.path.basename(r["file"]))[0] + ".json")
+        try:
+            with open(path) as f:
+                found += bool(json.load(f)[0]["observables"]["shear_stress"]["plateau"])
+        except (OSError, ValueError, KeyError, IndexError) as e:
+            fail(f"{path}: no statistics ({e})")
+    return found
+
+
+def section(rows, profiles, collapse_csv, stats=None):
+    n = sorted({int(r["N"]) for r in rows})
+    windows = sorted({(float(r["window_start"]), float(r["window_end"])) for r in rows})
+    blocks = [int(float(r["shear_stress_blocks"])) for r in rows]
+    info = {}
+    plateau = plateaus(rows, stats)
+    body = bagnold(rows, info) + coincidence(rows) + convergence(rows) + attractive_share(rows)
+    body += collapse(collapse_csv) + localisation(rows, profiles)
+    head = [
+        BEGIN,
+        "",
+        f"Generated by the workflow's `validation` rule from {len(rows)} runs "
+        f"(N = {', '.join(map(str, n))}; strain windows "
+        f"{', '.join(f'{a:g}:{b:g}' for a, b in windows)}; {min(blocks)} to {max(blocks)} "
+        "independent blocks of sigma_xy per run). Errors: standard errors of the window mean by "
+        "blocking; exponents by weighted least squares of ln sigma_xy on ln rate."
+        + ("" if plateau is None else
+           f" The blocking of sigma_xy found a plateau in {plateau} of {len(rows)} runs; elsewhere "
+           "the error is a lower bound."),
+        "",
+        "| statement | paper | ours | verdict |",
+        "|---|---|---|---|",
+    ]
+    tail = ["", END]
+    return "\n".join(head + body + tail) + "\n"
+
+
+def spliceable(path):
+    """The file's text and its section's bounds; refused (one line, exit 1) without the markers."""
+    try:
+        old = open(path).read()
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+    i, j = old.find(BEGIN), old.find(END)
+    if i < 0 or j < i:
+        fail(f"{path}: no '{BEGIN}' ... '{END}' section to replace")
+    return old, i, j
+
+
+def splice(path, text):
+    old, i, j = spliceable(path)
+    new = old[:i] + text.rstrip("\n") + old[j + len(END):]
+    if new != old:
+        tmp = f"{path}.tmp-{os.getpid()}"
+        with open(tmp, "w") as f:
+            f.write(new)
+        os.replace(tmp, path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("--table", required=True)
+    ap.add_argument("--profiles", help="folder of dem-profile JSON, one per point")
+    ap.add_argument("--stats", help="folder of dem-stats JSON, one per point")
+    ap.add_argument("--collapse", help="the collapse runs' strain bins (strain_bins.py --csv)")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--splice")
+    ap.add_argument("--products")
+    ap.add_argument("--copy", nargs="*", default=[], help="more files to copy into --products")
+    a = ap.parse_args()
+    rows = read_table(a.table)
+    if a.splice:
+        spliceable(a.splice)  # refused before anything is written
+    text = section(rows, a.profiles, a.collapse, a.stats)
+    tmp = f"{a.out}.tmp-{os.getpid()}"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, a.out)
+    if a.splice:
+        splice(a.splice, text)
+    if a.products:
+        os.makedirs(a.products, exist_ok=True)
+        shutil.copyfile(a.table, os.path.join(a.products, "table.csv"))
+        shutil.copyfile(a.out, os.path.join(a.products, "validation.md"))
+        for f in a.copy:
+            sub = os.path.join(a.products, os.path.basename(os.path.dirname(f)))
+            os.makedirs(sub, exist_ok=True)
+            shutil.copyfile(f, os.path.join(sub, os.path.basename(f)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
