@@ -8,7 +8,8 @@
 * A run short of its window's end is refused with one line naming it; --mark-incomplete keeps it
   with complete = 0 (and dem-stats's numbers). Two files with one key are refused naming both
   (--allow-duplicates keeps both rows); runs of another model (mu) are refused naming the key.
-* Every figure script (scripts/figures/) runs headless on the table (distributions.py on dem-dist
+* Every figure script (scripts/figures/) runs headless on the table (distributions.py on dem-dist,
+  profiles.py on dem-profile
   JSON) and writes a valid PNG (signature, IHDR size) and PDF (%PDF- ... %%EOF); an existing
   output is refused and kept, --force replaces it; an empty table, a missing column, a curve
   through two N (without --allow-mixed-N) and a bad JSON are one line and exit 1.
@@ -204,6 +205,16 @@ def main():
              "--label", "cohesive", "--out", "distributions"], env=env)
     check(r.returncode == 0 and valid_png("distributions.png") and valid_pdf("distributions.pdf"),
           f"distributions.py writes a valid PNG and PDF {r.stderr.strip()[-300:]}")
+    profile = os.path.join(os.path.dirname(dist), "dem-profile")
+    r = run([profile, "r1.h5", "r2.h5", "--out", "profile.json"])
+    check.require(r.returncode == 0, "dem-profile r1 r2 --out profile.json", r.stderr)
+    r = run([PYTHON, os.path.join(figures, "profiles.py"), "profile.json", "--label", "dry",
+             "--label", "cohesive", "--out", "profiles"], env=env)
+    check(r.returncode == 0 and valid_png("profiles.png") and valid_pdf("profiles.pdf"),
+          f"profiles.py writes a valid PNG and PDF {r.stderr.strip()[-300:]}")
+    r = run([PYTHON, os.path.join(figures, "profiles.py"), "dist.json", "--out", "p2"], env=env)
+    check(r.returncode == 1 and one_line(r) and "not a dem-profile output" in r.stderr
+          and not os.path.exists("p2.png"), f"profiles.py on dem-dist's JSON: {r.stderr.strip()}")
 
     # Bad input to the figure scripts.
     flow = os.path.join(figures, "flow_curves.py")

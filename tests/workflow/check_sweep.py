@@ -137,6 +137,11 @@ def check_paper_grid(t):
                    "the estimate rule prints the paper grid's core-hours"):
         print(e.stdout[-2000:] + e.stderr[-2000:])
     print("\n".join(l for l in e.stdout.splitlines() if "core-hours" in l or "points" in l))
+    # The validation sweep: a grid of three blocks, their union.
+    v = run(["/usr/bin/python3", os.path.join(t.source, "workflow", "sweep.py"), "check",
+             os.path.join(t.source, "workflow", "sweeps", "validation.yaml")])
+    t.check(v.returncode == 0 and "26 points, 14 preparations" in v.stdout,
+            f"the validation sweep's three grid blocks: 12 + 6 + 8 points ({v.stdout.strip()})")
 
 
 def check_local_sweep(t, small):
