@@ -7,7 +7,6 @@ order, labelled by --label (one per record) or else by its run file's name.
 
 Usage: distributions.py DIST.json [MORE.json ...] [--label TEXT ...] [--out BASE] [--force]
 """
-import json
 import os
 import sys
 
@@ -19,29 +18,13 @@ NEEDED = {"pressure_pdf": ("x", "density"), "torque_pdf": ("x", "density"),
           "spin_cdf": ("x", "cdf", "median")}
 
 
-def records(paths):
-    out = []
-    for path in paths:
-        if not os.path.isfile(path):
-            raise ft.FigureError(f"{path}: no such file")
-        with open(path) as f:
-            try:
-                data = json.load(f)
-            except json.JSONDecodeError as e:
-                raise ft.FigureError(f"{path}: is not JSON ({e}); write it with dem-dist")
-        if isinstance(data, dict):
-            data = [data]
-        if not isinstance(data, list) or not data:
-            raise ft.FigureError(f"{path}: holds no dem-dist record")
-        for k, rec in enumerate(data):
-            for key, fields in NEEDED.items():
-                part = rec.get(key) if isinstance(rec, dict) else None
-                missing = [x for x in fields if not isinstance(part, dict) or x not in part]
-                if missing:
-                    raise ft.FigureError(f"{path}: record {k} has no {key}.{missing[0]} "
-                                         f"(not a dem-dist output?)")
-            out.append((path, rec))
-    return out
+def missing(rec):
+    for key, fields in NEEDED.items():
+        part = rec.get(key)
+        lacks = [x for x in fields if not isinstance(part, dict) or x not in part]
+        if lacks:
+            return f"{key}.{lacks[0]}"
+    return None
 
 
 def body():
@@ -51,13 +34,11 @@ def body():
                     help="the legend of each record in turn (default: its run file's name)")
     args = ap.parse_args()
     ft.check_outputs(args.out, args.force)
-    recs = records([args.table] + args.more)
-    if args.label and len(args.label) != len(recs):
-        raise ft.FigureError(f"{len(args.label)} --label for {len(recs)} records; give one each "
-                             f"or none")
+    recs = ft.json_records([args.table] + args.more, "dem-dist", missing)
+    labels = ft.record_labels(args.label, recs)
     fig, (pa, ta, sa) = ft.grid(3, 3, width=3.4, height=2.8)
     for k, (path, rec) in enumerate(recs):
-        label = args.label[k] if args.label else os.path.basename(str(rec.get("file", path)))
+        label = labels[k]
         colour = f"C{k % 10}"
         for ax, key in ((pa, "pressure_pdf"), (ta, "torque_pdf")):
             x = np.asarray(rec[key]["x"], float)

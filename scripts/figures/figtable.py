@@ -1,4 +1,4 @@
-"""What the figure scripts share: reading the dem-collect table (or dem-dist JSON), grouping rows
+"""What the figure scripts share: reading the dem-collect table (or dem-dist, dem-profile JSON), grouping rows
 into curves, the paper's symbols, signed values on log axes, units, and writing PNG and PDF.
 
 The contract every script keeps:
@@ -51,6 +51,37 @@ def arguments(doc, name, table_help="the CSV table dem-collect wrote"):
     ap.add_argument("--allow-mixed-N", dest="allow_mixed_n", action="store_true",
                     help="draw one curve through runs of different N (default: refuse)")
     return ap
+
+
+def json_records(paths, tool, missing):
+    """Every record of every JSON file `tool` wrote (a list of records, or one), in order, as
+    (path, record); `missing(record)` names the first field a record lacks (None: complete)."""
+    out = []
+    for path in paths:
+        if not os.path.isfile(path):
+            raise FigureError(f"{path}: no such file")
+        with open(path) as f:
+            try:
+                data = json.load(f)
+            except json.JSONDecodeError as e:
+                raise FigureError(f"{path}: is not JSON ({e}); write it with {tool}")
+        if isinstance(data, dict):
+            data = [data]
+        if not isinstance(data, list) or not data:
+            raise FigureError(f"{path}: holds no {tool} record")
+        for k, rec in enumerate(data):
+            lacks = missing(rec) if isinstance(rec, dict) else "a record"
+            if lacks:
+                raise FigureError(f"{path}: record {k} has no {lacks} (not a {tool} output?)")
+            out.append((path, rec))
+    return out
+
+
+def record_labels(labels, recs):
+    """The legend of each record: the --label options (one each), or its run file's name."""
+    if labels and len(labels) != len(recs):
+        raise FigureError(f"{len(labels)} --label for {len(recs)} records; give one each or none")
+    return labels or [os.path.basename(str(rec.get("file", path))) for path, rec in recs]
 
 
 def main(name, body):

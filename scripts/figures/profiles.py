@@ -9,7 +9,6 @@ of every JSON file given, in order, labelled by --label (one per record) or by i
 
 Usage: profiles.py PROFILE.json [MORE.json ...] [--label TEXT ...] [--out BASE] [--force]
 """
-import json
 import os
 import sys
 
@@ -20,27 +19,8 @@ import numpy as np  # noqa: E402
 NEEDED = ("y", "V_x", "shear_rate", "omega", "phi", "ly", "shear_velocity")
 
 
-def records(paths):
-    out = []
-    for path in paths:
-        if not os.path.isfile(path):
-            raise ft.FigureError(f"{path}: no such file")
-        with open(path) as f:
-            try:
-                data = json.load(f)
-            except json.JSONDecodeError as e:
-                raise ft.FigureError(f"{path}: is not JSON ({e}); write it with dem-profile")
-        if isinstance(data, dict):
-            data = [data]
-        if not isinstance(data, list) or not data:
-            raise ft.FigureError(f"{path}: holds no dem-profile record")
-        for k, rec in enumerate(data):
-            missing = [x for x in NEEDED if not isinstance(rec, dict) or rec.get(x) is None]
-            if missing:
-                raise ft.FigureError(f"{path}: record {k} has no {missing[0]} (not a dem-profile "
-                                     f"output?)")
-            out.append((path, rec))
-    return out
+def missing(rec):
+    return next((x for x in NEEDED if rec.get(x) is None), None)
 
 
 def body():
@@ -50,13 +30,11 @@ def body():
                     help="the legend of each record in turn (default: its run file's name)")
     args = ap.parse_args()
     ft.check_outputs(args.out, args.force)
-    recs = records([args.table] + args.more)
-    if args.label and len(args.label) != len(recs):
-        raise ft.FigureError(f"{len(args.label)} --label for {len(recs)} records; give one each "
-                             f"or none")
+    recs = ft.json_records([args.table] + args.more, "dem-profile", missing)
+    labels = ft.record_labels(args.label, recs)
     fig, (va, oa, pa) = ft.grid(3, 3, width=3.2, height=2.8)
     for k, (path, rec) in enumerate(recs):
-        label = args.label[k] if args.label else os.path.basename(str(rec.get("file", path)))
+        label = labels[k]
         colour = f"C{k % 10}"
         ly = float(rec["ly"])
         rate = float(rec["shear_velocity"]) / ly
