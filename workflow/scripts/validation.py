@@ -203,7 +203,9 @@ def collapse(path):
             f"sigma_xy about 1e-2 of the low-rate plateau ({PAPER_PLATEAU:g} at rate 5e-6), "
             f"Omega about 0.05, median abs(omega)/(rate/2) about 0.06, z finite | "
             f"sigma_xy {sxy:.3g} ± {serr:.1g}, Omega {omega:.3g} ± {oerr:.1g}, median "
-            f"{float(r['median_spin']):.3g}, z {float(r['z']):.3g} ± {float(r['z_error']):.1g}, "
+            f"{float(r['median_spin']):.3g}"
+            + (f" ± {float(r['median_spin_error']):.1g}" if r.get("median_spin_error") else "")
+            + f", z {float(r['z']):.3g} ± {float(r['z_error']):.1g}, "
             f"w90 {float(r['w90']):.2f} ly | {verdict} |")
     return lines
 
