@@ -140,8 +140,8 @@ def check_paper_grid(t):
     # The validation sweep: a grid of three blocks, their union.
     v = run(["/usr/bin/python3", os.path.join(t.source, "workflow", "sweep.py"), "check",
              os.path.join(t.source, "workflow", "sweeps", "validation.yaml")])
-    t.check(v.returncode == 0 and "26 points, 14 preparations" in v.stdout,
-            f"the validation sweep's three grid blocks: 12 + 6 + 8 points ({v.stdout.strip()})")
+    t.check(v.returncode == 0 and "34 points, 16 preparations" in v.stdout,
+            f"the validation sweep's three grid blocks: 12 + 6 + 16 points ({v.stdout.strip()})")
 
 
 def check_local_sweep(t, small):
