@@ -134,9 +134,10 @@ def coincidence(rows):
 
 
 def convergence(rows):
-    """z, tau_rms, Omega, C_tau of the cohesive systems against the dry ones at phi 0.75."""
+    """sigma_xy, z, tau_rms, Omega, C_tau of the cohesive systems against the dry ones at phi 0.75
+    (the paper: the flow curves and these converge at high rates)."""
     lines = []
-    names = [("coordination", "z"), ("torque_rms", "tau_rms"), ("mean_spin_ratio", "Omega"),
+    names = [("shear_stress", "sigma_xy"), ("coordination", "z"), ("torque_rms", "tau_rms"), ("mean_spin_ratio", "Omega"),
              ("torque_sign_correlation", "C_tau")]
     phi = 0.75
     rates = sorted({key(r)[2] for r in rows if key(r)[0] == phi and key(r)[1] > 0})
