@@ -47,6 +47,8 @@ def main():
     rows += [row(0.81, a, g, 1e-2 * (1 + 0.005 * (a > 0))) for a in (0, 1e-5, 1e-3) for g in (1e-3, 5e-3)]
     # phi 0.75, rate 5e-3: a = 1e-5 equal to dry; a = 1e-3 at z 3 against 2
     rows += [row(0.75, 1e-5, 5e-3, 3.0 * 5e-3 ** 2), row(0.75, 1e-3, 5e-3, 3.0 * 5e-3 ** 2, z=3.0, att=1e-5)]
+    # and at rate 2e-3, a = 1e-3 at z 4 against 2: the difference shrinks from 100 % to 50 %
+    rows += [row(0.75, 1e-3, 2e-3, 3.0 * 2e-3 ** 2, z=4.0, att=1e-6)]
     table = os.path.join(t.work, "table.csv")
     write_table(table, rows)
     bins = os.path.join(t.work, "bins.csv")
@@ -91,10 +93,16 @@ def main():
     t.check(c.startswith("coincide") and "0.5 %" in c, f"phi 0.81: coincide within 0.5 % ({c})")
     conv = cell("high rates: a = 1e-05 against dry, phi = 0.75, rate 0.005", 4)
     far = cell("high rates: a = 0.001 against dry, phi = 0.75, rate 0.005", 4)
-    t.check(conv.startswith("converged") and far.startswith("not converged")
+    t.check(conv.startswith("converged: within 10 % of dry") and far.startswith("not converged: largest difference z +50 %")
             and "z 3 ± 0.03 (dry 2 ± 0.02, +50 %)" in lines.get(
                 "high rates: a = 0.001 against dry, phi = 0.75, rate 0.005", ""),
             f"high rates: a = 1e-5 converged, a = 1e-3 (z +50 %) not ({conv[:30]}; {far[:40]})")
+    tr = cell("high rates: a = 0.001, the largest difference from dry against the rate", 3)
+    t.check(tr == "100 % at 0.002 → 50 % at 0.005" and cell(
+        "high rates: a = 0.001, the largest difference from dry against the rate", 4) == "converging",
+        f"the trend of a = 1e-3 over the rates: 100 % → 50 %, converging ({tr})")
+    t.check("local exponents between neighbouring rates 1.50, 1.50, 1.50" in lines.get(
+        "Bagnold exponent, dry, phi = 0.79", ""), "the local exponents between neighbouring rates")
     t.check(cell("attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate 0.005", 3).endswith(
         f"{1e-5 / (3 * 5e-3 ** 2):.3g} ± 0.002"), "the attractive share (0.133, relative errors 1 % and 1 %) of sigma_xy with its error")
     rest = cell("collapse, phi = 0.75, a = 1e-3, rate 2e-4, start rest, strain 6:8", 4)

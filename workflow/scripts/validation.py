@@ -103,12 +103,14 @@ def bagnold(rows, out):
         a, err, chi2, dof = weighted_fit(xs, ys, [v.error / v.mean for v in s])
         fits[phi] = (a, err)
         rates = ", ".join(f"{key(r)[2]:g}" for r in pts)
+        local = ", ".join(f"{(ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k]):.2f}" for k in range(len(xs) - 1))
         stresses = ", ".join(v.fmt() for v in s)
         dev = (a - PAPER_BAGNOLD) / err
         verdict = ("agrees (within 2 standard errors)" if abs(dev) <= 2 else
                    f"differs: {a - PAPER_BAGNOLD:+.2f} ({dev:+.1f} standard errors)")
         lines.append(f"| Bagnold exponent, dry, phi = {phi:g} | 2 | {a:.3f} ± {err:.2g} "
-                     f"(chi²/dof {chi2:.2g}/{dof}; rates {rates}; sigma_xy {stresses}) | {verdict} |")
+                     f"(chi²/dof {chi2:.2g}/{dof}; rates {rates}; sigma_xy {stresses}; local exponents "
+                     f"between neighbouring rates {local}) | {verdict} |")
     out["bagnold"] = fits
     return lines
 
@@ -133,31 +135,47 @@ def coincidence(rows):
     return lines
 
 
+CONVERGED = 0.10  # a cohesive value within 10 % of the dry one counts as converged
+
+
 def convergence(rows):
     """sigma_xy, z, tau_rms, Omega, C_tau of the cohesive systems against the dry ones at phi 0.75
-    (the paper: the flow curves and these converge at high rates)."""
+    (the paper: the flow curves and these converge at high rates), and per attraction the trend
+    of the largest relative difference over the rates."""
     lines = []
-    names = [("shear_stress", "sigma_xy"), ("coordination", "z"), ("torque_rms", "tau_rms"), ("mean_spin_ratio", "Omega"),
-             ("torque_sign_correlation", "C_tau")]
+    names = [("shear_stress", "sigma_xy"), ("coordination", "z"), ("torque_rms", "tau_rms"),
+             ("mean_spin_ratio", "Omega"), ("torque_sign_correlation", "C_tau")]
     phi = 0.75
     rates = sorted({key(r)[2] for r in rows if key(r)[0] == phi and key(r)[1] > 0})
+    trend = {}
     for rate in rates:
         pts = {key(r)[1]: r for r in rows if key(r)[0] == phi and key(r)[2] == rate}
         if 0.0 not in pts:
             continue
         for a in sorted(x for x in pts if x > 0):
-            cells = []
-            worst = 0.0
+            cells, worst = [], (0.0, "", 0.0)
             for col, label in names:
                 v, d = Value(pts[a], col), Value(pts[0.0], col)
                 rel = (v.mean - d.mean) / abs(d.mean) if d.mean else float("nan")
                 sig = abs(v.mean - d.mean) / math.hypot(v.error, d.error)
-                worst = max(worst, sig)
+                if abs(rel) > abs(worst[0]):
+                    worst = (rel, label, sig)
                 cells.append(f"{label} {v.fmt()} (dry {d.fmt()}, {100 * rel:+.0f} %)")
-            verdict = ("converged (every difference within 2 combined errors)" if worst <= 2 else
-                       f"not converged: largest difference {worst:.1f} combined errors")
+            rel, label, sig = worst
+            what = f"largest difference {label} {100 * rel:+.0f} % ({sig:.1f} combined errors)"
+            verdict = (f"converged: within {100 * CONVERGED:.0f} % of dry; {what}"
+                       if abs(rel) <= CONVERGED else f"not converged: {what}")
+            trend.setdefault(a, []).append((rate, abs(rel)))
             lines.append(f"| high rates: a = {a:g} against dry, phi = {phi:g}, rate {rate:g} | "
                          f"converge to dry | {'; '.join(cells)} | {verdict} |")
+    for a, t in sorted(trend.items()):
+        if len(t) < 2:
+            continue
+        shrinks = all(y[1] <= x[1] for x, y in zip(t, t[1:]))
+        path = " → ".join(f"{100 * d:.0f} % at {g:g}" for g, d in t)
+        lines.append(f"| high rates: a = {a:g}, the largest difference from dry against the rate | "
+                     f"shrinks with the rate | {path} | "
+                     f"{'converging' if shrinks else 'not monotonic'} |")
     return lines
 
 
