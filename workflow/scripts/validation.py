@@ -173,9 +173,12 @@ def convergence(rows):
             continue
         shrinks = all(y[1] <= x[1] for x, y in zip(t, t[1:]))
         path = " → ".join(f"{100 * d:.0f} % at {g:g}" for g, d in t)
+        if all(d <= CONVERGED for _, d in t):
+            verdict = f"within {100 * CONVERGED:.0f} % of dry at every rate"
+        else:
+            verdict = "converging" if shrinks else "not monotonic"
         lines.append(f"| high rates: a = {a:g}, the largest difference from dry against the rate | "
-                     f"shrinks with the rate | {path} | "
-                     f"{'converging' if shrinks else 'not monotonic'} |")
+                     f"shrinks with the rate | {path} | {verdict} |")
     return lines
 
 
