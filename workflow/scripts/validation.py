@@ -88,10 +88,10 @@ def weighted_fit(xs, ys, sigmas):
     return a, err, chi2, dof
 
 
-def bagnold(rows, out):
+def bagnold(rows):
     dry = [r for r in rows if float(r["attraction"]) == 0.0]
     phis = sorted({key(r)[0] for r in dry if key(r)[0] < 0.8})
-    lines, fits = [], {}
+    lines = []
     for phi in phis:
         pts = sorted((r for r in dry if key(r)[0] == phi), key=lambda r: key(r)[2])
         pts = [r for r in pts if 5e-4 - 1e-12 <= key(r)[2] <= 5e-3 + 1e-12]
@@ -101,7 +101,6 @@ def bagnold(rows, out):
         xs = [math.log(key(r)[2]) for r in pts]
         ys = [math.log(v.mean) for v in s]
         a, err, chi2, dof = weighted_fit(xs, ys, [v.error / v.mean for v in s])
-        fits[phi] = (a, err)
         rates = ", ".join(f"{key(r)[2]:g}" for r in pts)
         local = ", ".join(f"{(ys[k + 1] - ys[k]) / (xs[k + 1] - xs[k]):.2f}" for k in range(len(xs) - 1))
         stresses = ", ".join(v.fmt() for v in s)
@@ -111,7 +110,6 @@ def bagnold(rows, out):
         lines.append(f"| Bagnold exponent, dry, phi = {phi:g} | 2 | {a:.3f} ± {err:.2g} "
                      f"(chi²/dof {chi2:.2g}/{dof}; rates {rates}; sigma_xy {stresses}; local exponents "
                      f"between neighbouring rates {local}) | {verdict} |")
-    out["bagnold"] = fits
     return lines
 
 
@@ -272,9 +270,8 @@ def section(rows, profiles, collapse_csv, stats=None):
     n = sorted({int(r["N"]) for r in rows})
     windows = sorted({(float(r["window_start"]), float(r["window_end"])) for r in rows})
     blocks = [int(float(r["shear_stress_blocks"])) for r in rows]
-    info = {}
     plateau = plateaus(rows, stats)
-    body = bagnold(rows, info) + coincidence(rows) + convergence(rows) + attractive_share(rows)
+    body = bagnold(rows) + coincidence(rows) + convergence(rows) + attractive_share(rows)
     body += collapse(collapse_csv) + localisation(rows, profiles)
     head = [
         BEGIN,
