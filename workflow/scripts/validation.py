@@ -230,19 +230,31 @@ def collapse(path):
     return lines
 
 
+def point_name(row):
+    """The point's name: its run file's name without .h5 (the products' file names)."""
+    return os.path.splitext(os.path.basename(row["file"]))[0]
+
+
+def point_json(folder, row, keys, what):
+    """One value of the point's product FOLDER/NAME.json (a tool's --out: a list of one record),
+    by the path of keys; a missing file or field is refused, naming the file and `what`."""
+    path = os.path.join(folder, point_name(row) + ".json")
+    try:
+        with open(path) as f:
+            value = json.load(f)[0]
+        for k in keys:
+            value = value[k]
+    except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+        fail(f"{path}: {what} ({e})")
+    return value
+
+
 def localisation(rows, folder):
     """The band widths of every point: an affine start is meant to stay homogeneous."""
     if not folder:
         return []
-    w90 = {}
-    for r in rows:
-        name = os.path.splitext(os.path.basename(r["file"]))[0]
-        path = os.path.join(folder, name + ".json")
-        try:
-            with open(path) as f:
-                w90[name] = json.load(f)[0]["checks"]["localization"]["w90_over_ly"]
-        except (OSError, ValueError, KeyError, IndexError) as e:
-            fail(f"{path}: no band width ({e})")
+    w90 = {point_name(r): point_json(folder, r, ("checks", "localization", "w90_over_ly"),
+                                     "no band width") for r in rows}
     banded = sorted(n for n, w in w90.items() if w < 0.7)
     verdict = ("every run homogeneous" if not banded else
                f"banded: {', '.join(f'{n} ({w90[n]:.2f})' for n in banded)}")
@@ -255,14 +267,8 @@ def plateaus(rows, folder):
     """How many runs' sigma_xy errors found a blocking plateau (dem-stats JSON), or None."""
     if not folder:
         return None
-    found = 0
-    for r in rows:
-        path = os.path.join(folder, os.path.splitext(os.path.basename(r["file"]))[0] + ".json")
-        try:
-            with open(path) as f:
-                found += bool(json.load(f)[0]["observables"]["shear_stress"]["plateau"])
-        except (OSError, ValueError, KeyError, IndexError) as e:
-            fail(f"{path}: no statistics ({e})")
+    found = sum(bool(point_json(folder, r, ("observables", "shear_stress", "plateau"),
+                                "no statistics")) for r in rows)
     return found
 
 
