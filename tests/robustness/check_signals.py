@@ -13,6 +13,7 @@ Usage: check_signals.py BUILD_DIR [--workdir DIR] [--terms K] [--seed S]
 """
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -27,7 +28,7 @@ from checklist import run, setup  # noqa: E402
 TERM_BOUND = 1.0  # seconds from the signal to the exit (the issue: about a second at N = 8192)
 SCENE = ["--N", "512", "--phi", "0.80", "--steps", "20000", "--shear-rate", "1e-3",
          "--sample-interval", "250", "--frame-interval", "500", "--checkpoint-interval", "1000",
-         "--threads", "1", "-q"]
+         "--threads", "1"]  # without -q: progress lines on stderr, the summary on stdout
 
 
 def trajectory(path):
@@ -60,20 +61,40 @@ def main():
     sim, check, args = t.sim, t.check, t.args
     rng = random.Random(args.seed)
 
-    start = time.monotonic()
+    # The reference run without -q: its summary gives the shear run's length, its progress lines
+    # (stderr) mark the shear run's start, so that signals can be aimed at each phase.
     r = run([sim] + SCENE + ["--out", "reference.h5"])
-    whole = time.monotonic() - start
-    check.require(r.returncode == 0, f"the uninterrupted run ({whole:.1f} s)", r.stderr)
+    shear = re.search(r"^shear: \d+ steps, .*?, ([0-9.]+) s \(", r.stdout, re.M)
+    whole = re.search(r"whole run ([0-9.]+) s", r.stdout)
+    check.require(r.returncode == 0 and shear and whole,
+                  f"the uninterrupted run ({whole and whole.group(1)} s, its shear run "
+                  f"{shear and shear.group(1)} s)", r.stdout + r.stderr)
+    shear_s, whole_s = float(shear.group(1)), float(whole.group(1))
+    prep_s = whole_s - shear_s
     reference = trajectory("reference.h5")
 
-    # SIGTERM at random moments of the whole run, then restarts until it is done.
+    # SIGTERM at random moments, then restarts until the run is done. The first signal of an even
+    # k falls at a random moment of the preparation, of an odd k at a random moment of the shear
+    # run (after its first progress line: set-up done, frames and checkpoints being written); the
+    # restarts' signals fall anywhere. Aimed so, neither phase is left to chance on a loaded
+    # machine (CI once sent all 6 into the preparation, which is 7/8 of the run).
     late, phases = [], {"preparation": 0, "shear": 0, "done": 0}
     for k in range(args.terms):
         out = f"term-{k}.h5"
         cmd = [sim] + SCENE + ["--out", out]
+        aim = "shear" if k % 2 else "preparation"
         for attempt in range(6):
-            p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            time.sleep(rng.uniform(0.05, whole))
+            if attempt == 0 and aim == "shear":
+                p = subprocess.Popen(cmd, stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True)
+                for line in p.stderr:  # the shear run's first progress line
+                    if line.startswith("shear:"):
+                        break
+                time.sleep(rng.uniform(0.0, 0.5 * shear_s))
+            else:
+                p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                bound = 0.9 * prep_s if attempt == 0 else whole_s
+                time.sleep(rng.uniform(0.05, bound))
             sent = time.monotonic()
             p.send_signal(signal.SIGTERM)
             stdout, stderr = p.communicate(timeout=60)
@@ -83,7 +104,8 @@ def main():
             if p.returncode == 0:
                 phases["done"] += 1
                 break
-            check(p.returncode == 143, f"{out}: SIGTERM exits 143 ({p.returncode}: {stderr.strip()[:120]})")
+            detail = "" if p.returncode == 143 else ": " + stderr.strip()[-200:]
+            check(p.returncode == 143, f"{out}: SIGTERM exits 143 ({p.returncode}{detail})")
             phases["preparation" if "in the preparation" in stdout else "shear"] += 1
             cmd = [sim, "--restart", out, "-q", "--threads", "1"]
         else:
@@ -99,7 +121,7 @@ def main():
     out = "killed.h5"
     p = subprocess.Popen([sim] + SCENE + ["--out", out, "--checkpoint-wall", "0.3"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    time.sleep(rng.uniform(0.8, 1.6))
+    time.sleep(rng.uniform(0.8, max(0.9, min(1.6, 0.7 * prep_s))))  # after a checkpoint, in the preparation
     p.kill()
     p.wait()
     with h5py.File(out, "r") as f:
