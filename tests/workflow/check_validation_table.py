@@ -2,7 +2,7 @@
 """workflow/scripts/validation.py (the `validation` rule) on made-up products whose answers are
 known: a Bagnold exponent fitted from stresses that follow rate^2 exactly and rate^1.5 exactly,
 flow curves that coincide, cohesive systems equal to and far from the dry ones, a collapsed and a
-non-collapsed strain bin, the splice into a markdown file between its markers (and the refusal of a
+non-collapsed strain bin, the low-rate statements at two sizes (each verdict both ways), the splice into a markdown file between its markers (and the refusal of a
 file without them), and an incomplete run refused.
 
 Usage: check_validation_table.py SOURCE_DIR [--workdir DIR]
@@ -20,9 +20,10 @@ OBS = ["shear_stress", "shear_stress_attractive", "coordination", "torque_rms", 
        "torque_sign_correlation"]
 
 
-def row(phi, a, rate, sigma, rel=0.01, z=2.0, tau=1e-3, omega=1.0, ctau=0.1, att=0.0, complete=1):
-    r = {"phi": phi, "attraction": a, "shear-rate": rate, "N": 8192,
-         "file": f"runs/phi{phi:g}_a{a:g}_rate{rate:g}_N8192_seed1.h5", "window_start": 1,
+def row(phi, a, rate, sigma, rel=0.01, z=2.0, tau=1e-3, omega=1.0, ctau=0.1, att=0.0, complete=1,
+        n=8192):
+    r = {"phi": phi, "attraction": a, "shear-rate": rate, "N": n,
+         "file": f"runs/phi{phi:g}_a{a:g}_rate{rate:g}_N{n}_seed1.h5", "window_start": 1,
          "window_end": 5, "samples": 100, "complete": complete}
     for name, v in zip(OBS, [sigma, att, z, tau, omega, ctau]):
         r[name], r[f"{name}_error"], r[f"{name}_blocks"] = v, abs(v) * rel or 1e-12, 20
@@ -67,12 +68,26 @@ def main():
         w90 = 0.3 if r["phi"] == 0.81 and r["attraction"] == 1e-3 and r["shear-rate"] == 1e-3 else 0.9
         with open(os.path.join(profiles, name + ".json"), "w") as f:
             json.dump([{"checks": {"localization": {"w90_over_ly": w90}}}], f)
+    # The low-rate sweep (two sizes): at rate 1e-4 every statement holds; at 5e-5 the cohesive C_tau
+    # of N = 2048 is positive, a = 1e-5 at phi 0.805 stays on the dry branch, the attractive share
+    # is 0.05.
+    low = []
+    for n in (1024, 2048):
+        low += [row(0.75, 0, 1e-4, 1e-6, z=0.2, ctau=0.05, n=n),
+                row(0.75, 1e-3, 1e-4, 5e-5, z=2.4, ctau=-0.05, att=0.21 * 5e-5, n=n),
+                row(0.75, 0, 5e-5, 3e-7, z=0.2, ctau=0.05, n=n),
+                row(0.75, 1e-3, 5e-5, 5e-5, z=2.4, ctau=0.02 if n == 2048 else -0.05,
+                    att=0.05 * 5e-5, n=n),
+                row(0.805, 0, 1e-4, 1e-4, z=1.6, n=n), row(0.805, 1e-5, 1e-4, 3e-4, z=3.1, n=n),
+                row(0.805, 0, 5e-5, 1e-4, z=1.6, n=n), row(0.805, 1e-5, 5e-5, 1.02e-4, z=1.62, n=n)]
+    lowtable = os.path.join(t.work, "lowrate.csv")
+    write_table(lowtable, low)
     doc = os.path.join(t.work, "doc.md")
     with open(doc, "w") as f:
         f.write("# before\n\n<!-- BEGIN reproduction -->\nold\n<!-- END reproduction -->\n\nafter\n")
     out = os.path.join(t.work, "section.md")
     r = subprocess.run(["/usr/bin/python3", script, "--table", table, "--profiles", profiles,
-                        "--collapse", bins, "--out", out, "--splice", doc],
+                        "--collapse", bins, "--lowrate", lowtable, "--out", out, "--splice", doc],
                        capture_output=True, text=True)
     t.check.require(r.returncode == 0, "validation.py runs on the made-up products", r.stderr)
     text = open(out).read()
@@ -112,6 +127,26 @@ def main():
     loc = [l for s, l in lines.items() if s.startswith("localisation")]
     t.check(len(loc) == 1 and "banded: phi0.81_a0.001_rate0.001_N8192_seed1 (0.30)" in loc[0],
             "the one banded run is named")
+    z4 = cell("low rates: z dry far below a = 1e-3, phi = 0.75, rate 0.0001", 4)
+    t.check(z4 == "far below: the dry z is at most 0.08 of the cohesive one (paper 0.08)" and
+            "N = 1024: dry 0.2 ± 0.002, a = 1e-3 2.4 ± 0.02 (ratio 0.08" in lines.get(
+                "low rates: z dry far below a = 1e-3, phi = 0.75, rate 0.0001", "") and "N = 2048" in z4 + cell(
+                "low rates: z dry far below a = 1e-3, phi = 0.75, rate 0.0001", 3),
+            f"low rates: z 0.2 against 2.4 at both sizes is far below ({z4})")
+    c4 = cell("low rates: C_tau > 0 dry, < 0 at a = 1e-3, phi = 0.75, rate 0.0001", 4)
+    c5 = cell("low rates: C_tau > 0 dry, < 0 at a = 1e-3, phi = 0.75, rate 5e-05", 4)
+    t.check(c4.startswith("agrees") and c5 == "differs: signs (dry, cohesive; 0 within 2 errors) "
+            "N = 1024 (+, -), N = 2048 (+, +)", f"low rates: the C_tau signs, and the size that differs named ({c5})")
+    b4 = cell("low rates: the weakest attraction selects the high-stress branch, phi = 0.805, rate 0.0001", 4)
+    b5 = cell("low rates: the weakest attraction selects the high-stress branch, phi = 0.805, rate 5e-05", 4)
+    t.check(b4.startswith("agrees") and b5.startswith("differs: both on one branch"),
+            f"low rates: phi 0.805, z x1.9 and sigma x3 is the high-stress branch, x1.01 one branch ({b5[:30]})")
+    s4 = cell("low rates: attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate 0.0001", 4)
+    s5 = cell("low rates: attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate 5e-05", 4)
+    t.check(s4.startswith("agrees") and s5.startswith("differs: 0.05, 0.05 against 0.21"),
+            f"low rates: an attractive share of 0.21 agrees, 0.05 differs ({s5[:40]})")
+    t.check("low-rate sweep's 16 runs (N = 1024, 2048 side by side" in text,
+            "the section says how many low-rate runs of which sizes")
     spliced = open(doc).read()
     t.check(spliced.startswith("# before\n\n<!-- BEGIN reproduction -->") and spliced.endswith(
         "<!-- END reproduction -->\n\nafter\n") and "\nold\n" not in spliced and text.strip() in spliced,

@@ -192,7 +192,105 @@ def attractive_share(rows):
         lines.append(f"| attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate {rate:g} | "
                      f"0.21 at rate 5e-6 (1.2e-5 of 5.6e-5) | {att.fmt()} of "
                      f"{tot.fmt()}: {share:.3g} ± {err:.1g} | not the plateau: the paper's value "
-                     f"is at rates below 1e-4 (not run) |")
+                     f"is at rate 5e-6 |")
+    return lines
+
+
+def ratio(v, d):
+    """v/d with its error from both relative errors (independent runs)."""
+    q = v.mean / d.mean
+    return q, abs(q) * math.hypot(v.error / v.mean, d.error / d.mean)
+
+
+def sign(v):
+    """'+', '-' or '0' (zero within 2 standard errors)."""
+    return "0" if abs(v.mean) <= 2 * v.error else ("+" if v.mean > 0 else "-")
+
+
+def lowrate(path):
+    """The paper's low-rate statements from the low-rate sweep's table (workflow/sweeps/lowrate.yaml:
+    rates above the paper's 5e-6, two sizes side by side), one row per statement, rate and N."""
+    if not path:
+        return []
+    rows = read_table(path)
+    at = {(key(r), int(r["N"])): r for r in rows}
+    ns = sorted({int(r["N"]) for r in rows})
+    lines = []
+
+    def pair(phi, a, rate):
+        """The (cohesive, dry) rows of each N at (phi, rate) that has both."""
+        return [(n, at[((phi, a, rate), n)], at[((phi, 0.0, rate), n)]) for n in ns
+                if ((phi, a, rate), n) in at and ((phi, 0.0, rate), n) in at]
+
+    def rates(phi):
+        return sorted({key(r)[2] for r in rows if key(r)[0] == phi})
+
+    for rate in rates(0.75):
+        cells, verdicts = [], []
+        for n, c, d in pair(0.75, 1e-3, rate):
+            zc, zd = Value(c, "coordination"), Value(d, "coordination")
+            q, qe = ratio(zd, zc)
+            cells.append(f"N = {n}: dry {zd.fmt()}, a = 1e-3 {zc.fmt()} (ratio {q:.2f} ± {qe:.1g})")
+            verdicts.append(q)
+        if cells:
+            worst = max(verdicts)
+            verdict = (f"far below: the dry z is at most {worst:.2f} of the cohesive one (paper 0.08)"
+                       if worst < 0.5 else f"not far below: ratio up to {worst:.2f} (paper 0.08)")
+            lines.append(f"| low rates: z dry far below a = 1e-3, phi = 0.75, rate {rate:g} | 0.19 "
+                         f"against about 2.4 (rate 5e-6) | {'; '.join(cells)} | {verdict} |")
+    for rate in rates(0.75):
+        cells, signs = [], []
+        for n, c, d in pair(0.75, 1e-3, rate):
+            cc, cd = Value(c, "torque_sign_correlation"), Value(d, "torque_sign_correlation")
+            cells.append(f"N = {n}: dry {cd.fmt()}, a = 1e-3 {cc.fmt()}")
+            signs.append((n, sign(cd), sign(cc)))
+        if cells:
+            if all(s[1:] == ("+", "-") for s in signs):
+                verdict = "agrees: dry > 0 and cohesive < 0 at every N"
+            else:
+                verdict = "differs: signs (dry, cohesive; 0 within 2 errors) " + ", ".join(
+                    f"N = {n} ({a}, {b})" for n, a, b in signs)
+            lines.append(f"| low rates: C_tau > 0 dry, < 0 at a = 1e-3, phi = 0.75, rate {rate:g} | "
+                         f"> 0 and < 0 (rate 5e-6) | {'; '.join(cells)} | {verdict} |")
+    for rate in rates(0.805):
+        cells, qs = [], []
+        for n, c, d in pair(0.805, 1e-5, rate):
+            zc, zd = Value(c, "coordination"), Value(d, "coordination")
+            sc, sd = Value(c, "shear_stress"), Value(d, "shear_stress")
+            qz, qze = ratio(zc, zd)
+            qs_, qse = ratio(sc, sd)
+            cells.append(f"N = {n}: z dry {zd.fmt()}, a = 1e-5 {zc.fmt()} (ratio {qz:.2f} ± "
+                         f"{qze:.1g}); sigma_xy dry {sd.fmt()}, a = 1e-5 {sc.fmt()} (ratio "
+                         f"{qs_:.2f} ± {qse:.1g})")
+            qs.append((n, qz, qs_))
+        if cells:
+            if all(qz >= 1.5 and qsig >= 1.5 for _, qz, qsig in qs):
+                verdict = "agrees: a = 1e-5 on the high-stress branch at every N"
+            elif all(abs(qz - 1) <= 0.1 and abs(qsig - 1) <= 0.1 for _, qz, qsig in qs):
+                verdict = ("differs: both on one branch (z and sigma_xy within 10 % of dry at "
+                           "every N; the paper's z ratio is 1.9)")
+            else:
+                verdict = "in between: " + ", ".join(
+                    f"N = {n}: z x{qz:.2f}, sigma_xy x{qsig:.2f}" for n, qz, qsig in qs)
+            lines.append(f"| low rates: the weakest attraction selects the high-stress branch, "
+                         f"phi = 0.805, rate {rate:g} | z about 1.6 dry against 3.1 at a = 1e-5 "
+                         f"(rate 5e-6) | {'; '.join(cells)} | {verdict} |")
+    for rate in rates(0.75):
+        cells, shares = [], []
+        for n, c, _ in pair(0.75, 1e-3, rate):
+            att, tot = Value(c, "shear_stress_attractive"), Value(c, "shear_stress")
+            q, qe = ratio(att, tot)
+            cells.append(f"N = {n}: {att.fmt()} of {tot.fmt()}: {q:.3g} ± {qe:.1g}")
+            shares.append((q, qe))
+        if cells:
+            if all(abs(q - 0.21) <= 2 * qe for q, qe in shares):
+                verdict = "agrees within 2 errors at every N"
+            else:
+                verdict = ("differs: " + ", ".join(f"{q:.2g}" for q, _ in shares)
+                           + " against 0.21; the paper's is at 5e-6, on the plateau")
+            lines.append(f"| low rates: attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate "
+                         f"{rate:g} | 0.21 at rate 5e-6 (1.2e-5 of 5.6e-5) | {'; '.join(cells)} | "
+                         f"{verdict} |")
     return lines
 
 
@@ -272,13 +370,13 @@ def plateaus(rows, folder):
     return found
 
 
-def section(rows, profiles, collapse_csv, stats=None):
+def section(rows, profiles, collapse_csv, stats=None, lowrate_csv=None):
     n = sorted({int(r["N"]) for r in rows})
     windows = sorted({(float(r["window_start"]), float(r["window_end"])) for r in rows})
     blocks = [int(float(r["shear_stress_blocks"])) for r in rows]
     plateau = plateaus(rows, stats)
     body = bagnold(rows) + coincidence(rows) + convergence(rows) + attractive_share(rows)
-    body += collapse(collapse_csv) + localisation(rows, profiles)
+    body += collapse(collapse_csv) + localisation(rows, profiles) + lowrate(lowrate_csv)
     head = [
         BEGIN,
         "",
@@ -294,6 +392,13 @@ def section(rows, profiles, collapse_csv, stats=None):
         "| statement | paper | ours | verdict |",
         "|---|---|---|---|",
     ]
+    if lowrate_csv:
+        low = read_table(lowrate_csv)
+        low_n = ", ".join(map(str, sorted({int(r["N"]) for r in low})))
+        low_windows = ", ".join(f"{a:g}:{b:g}" for a, b in sorted(
+            {(float(r["window_start"]), float(r["window_end"])) for r in low}))
+        head[2] += (f" The low-rate rows come from the low-rate sweep's {len(low)} runs (N = "
+                    f"{low_n} side by side, the size check; strain windows {low_windows}).")
     tail = ["", END]
     return "\n".join(head + body + tail) + "\n"
 
@@ -326,6 +431,7 @@ def main():
     ap.add_argument("--profiles", help="folder of dem-profile JSON, one per point")
     ap.add_argument("--stats", help="folder of dem-stats JSON, one per point")
     ap.add_argument("--collapse", help="the collapse runs' strain bins (strain_bins.py --csv)")
+    ap.add_argument("--lowrate", help="the low-rate sweep's dem-collect table (two sizes)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--splice")
     ap.add_argument("--products")
@@ -334,7 +440,7 @@ def main():
     rows = read_table(a.table)
     if a.splice:
         spliceable(a.splice)  # refused before anything is written
-    text = section(rows, a.profiles, a.collapse, a.stats)
+    text = section(rows, a.profiles, a.collapse, a.stats, a.lowrate)
     tmp = f"{a.out}.tmp-{os.getpid()}"
     with open(tmp, "w") as f:
         f.write(text)
