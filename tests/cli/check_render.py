@@ -276,6 +276,19 @@ def check_panel_and_frames(check, tool):
         worst = max(worst, centres_match(img, p["cell"], d, expected(p["field"], d))[0])
     check(worst <= TOLERANCE, f"... every panel's centres have their run's colours (largest difference {worst:.1f})")
 
+    # Titles wider than their column (--size 120) are shrunk to leave half a gap between them: the
+    # title band is white across the middle of the gap between the columns, and inked above each.
+    r, info = render(tool, ["--panel", "r.h5", "dry.h5", "--size", "120", "--out", "narrow.png"])
+    img = read_png("narrow.png")
+    c0, c1 = info[0]["panels"][0]["cell"], info[0]["panels"][1]["cell"]
+    right0 = c0["left"] + info[0]["panels"][0]["box"]["lx"] * c0["scale"]
+    mid = int(round(0.5 * (right0 + c1["left"])))
+    band = img[MARGIN:MARGIN + TITLE, :, :3]
+    inked = [np.min(band[:, int(c["left"]) + 5:int(c["left"] + 110)]) < 0.5 for c in (c0, c1)]
+    check(r.returncode == 0 and np.min(band[:, mid - 2:mid + 3]) > 0.95 and all(inked),
+          f"--panel --size 120: the shrunk column titles keep the gap between them white "
+          f"(x {mid - 2} to {mid + 2}: darkest {np.min(band[:, mid - 2:mid + 3]):.2f}) and are drawn")
+
     os.makedirs("movie", exist_ok=True)
     r, info = render(tool, ["r.h5", "--frames", "1:last", "--size", "200", "--out", "movie/f_%03d.png"])
     names = sorted(os.listdir("movie"))

@@ -489,10 +489,11 @@ void drawFigure(cairo_t* cr, const Figure& figure, const FigureLayout& layout) {
         drawPanel(cr, figure.panels[k], layout.panels[k]);
     cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
     for (int c = 0; c < figure.columns && c < static_cast<int>(figure.column_titles.size()); ++c) {
-        // A title wider than its column is shrunk to fit it.
+        // A title wider than its column is shrunk to fit it and half the gaps beside it, so that
+        // neighbouring titles keep half a gap between them.
         const PageTransform& t = layout.panels[static_cast<std::size_t>(c)];
         const std::string& title = figure.column_titles[static_cast<std::size_t>(c)];
-        const double room = t.width() + kGap, wide = textWidth(cr, title, 13.0);
+        const double room = t.width() + 0.5 * kGap, wide = textWidth(cr, title, 13.0);
         const double size = wide > room ? std::max(6.0, 13.0 * room / wide) : 13.0;
         text(cr, t.left + 0.5 * t.width(), t.top - 0.5 * kTitleBand, title, size, 0.5, 0.5);
     }
