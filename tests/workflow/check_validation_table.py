@@ -82,12 +82,19 @@ def main():
                 row(0.805, 0, 5e-5, 1e-4, z=1.6, n=n), row(0.805, 1e-5, 5e-5, 1.02e-4, z=1.62, n=n)]
     lowtable = os.path.join(t.work, "lowrate.csv")
     write_table(lowtable, low)
+    lowprofiles = os.path.join(t.work, "lowprofiles")
+    os.makedirs(lowprofiles)
+    for r in low:  # one banded low-rate run: phi 0.75, a = 1e-3, rate 5e-5, N = 2048
+        name = os.path.splitext(os.path.basename(r["file"]))[0]
+        w90 = 0.4 if name == "phi0.75_a0.001_rate5e-05_N2048_seed1" else 0.88
+        with open(os.path.join(lowprofiles, name + ".json"), "w") as f:
+            json.dump([{"checks": {"localization": {"w90_over_ly": w90}}}], f)
     doc = os.path.join(t.work, "doc.md")
     with open(doc, "w") as f:
         f.write("# before\n\n<!-- BEGIN reproduction -->\nold\n<!-- END reproduction -->\n\nafter\n")
     out = os.path.join(t.work, "section.md")
     r = subprocess.run(["/usr/bin/python3", script, "--table", table, "--profiles", profiles,
-                        "--collapse", bins, "--lowrate", lowtable, "--out", out, "--splice", doc],
+                        "--collapse", bins, "--lowrate", lowtable, "--lowrate-profiles", lowprofiles, "--out", out, "--splice", doc],
                        capture_output=True, text=True)
     t.check.require(r.returncode == 0, "validation.py runs on the made-up products", r.stderr)
     text = open(out).read()
@@ -124,9 +131,13 @@ def main():
     aff = cell("collapse, phi = 0.75, a = 1e-3, rate 2e-4, start affine, strain 8:10", 4)
     t.check(rest.startswith("no collapse by strain 8: Omega 12 times") and aff == "collapsed",
             f"the collapse bins: Omega 0.6 is no collapse, Omega 0.04 at 1e-2 of the plateau is ({rest[:40]})")
-    loc = [l for s, l in lines.items() if s.startswith("localisation")]
+    loc = [l for s, l in lines.items() if s.startswith("localisation of the sweep")]
     t.check(len(loc) == 1 and "banded: phi0.81_a0.001_rate0.001_N8192_seed1 (0.30)" in loc[0],
             "the one banded run is named")
+    loc = [l for s, l in lines.items() if s.startswith("localisation of the low-rate runs")]
+    t.check(len(loc) == 1 and "0.40 to 0.88 over 16 runs" in loc[0]
+            and "banded: phi0.75_a0.001_rate5e-05_N2048_seed1 (0.40)" in loc[0],
+            "the low-rate runs' band widths, the banded one named")
     z4 = cell("low rates: z dry far below a = 1e-3, phi = 0.75, rate 0.0001", 4)
     t.check(z4 == "far below: the dry z is at most 0.08 of the cohesive one (paper 0.08)" and
             "N = 1024: dry 0.2 ± 0.002, a = 1e-3 2.4 ± 0.02 (ratio 0.08" in lines.get(

@@ -207,9 +207,10 @@ def sign(v):
     return "0" if abs(v.mean) <= 2 * v.error else ("+" if v.mean > 0 else "-")
 
 
-def lowrate(path):
+def lowrate(path, profiles=None):
     """The paper's low-rate statements from the low-rate sweep's table (workflow/sweeps/lowrate.yaml:
-    rates above the paper's 5e-6, two sizes side by side), one row per statement, rate and N."""
+    rates above the paper's 5e-6, two sizes side by side), one row per statement and rate with
+    every N, and the band widths of its runs from the folder `profiles` (dem-profile JSON)."""
     if not path:
         return []
     rows = read_table(path)
@@ -291,7 +292,7 @@ def lowrate(path):
             lines.append(f"| low rates: attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate "
                          f"{rate:g} | 0.21 at rate 5e-6 (1.2e-5 of 5.6e-5) | {'; '.join(cells)} | "
                          f"{verdict} |")
-    return lines
+    return lines + localisation(rows, profiles, "the low-rate runs")
 
 
 def collapse(path):
@@ -347,7 +348,7 @@ def point_json(folder, row, keys, what):
     return value
 
 
-def localisation(rows, folder):
+def localisation(rows, folder, what="the sweep's runs"):
     """The band widths of every point: an affine start is meant to stay homogeneous."""
     if not folder:
         return []
@@ -356,7 +357,7 @@ def localisation(rows, folder):
     banded = sorted(n for n, w in w90.items() if w < 0.7)
     verdict = ("every run homogeneous" if not banded else
                f"banded: {', '.join(f'{n} ({w90[n]:.2f})' for n in banded)}")
-    return [f"| localisation of the sweep's runs (w90/ly: the narrowest band with 90 % of the "
+    return [f"| localisation of {what} (w90/ly: the narrowest band with 90 % of the "
             f"velocity jump; 0.9 for affine flow) | (not reported) | {min(w90.values()):.2f} to "
             f"{max(w90.values()):.2f} over {len(w90)} runs | {verdict} |"]
 
@@ -370,13 +371,13 @@ def plateaus(rows, folder):
     return found
 
 
-def section(rows, profiles, collapse_csv, stats=None, lowrate_csv=None):
+def section(rows, profiles, collapse_csv, stats=None, lowrate_csv=None, lowrate_profiles=None):
     n = sorted({int(r["N"]) for r in rows})
     windows = sorted({(float(r["window_start"]), float(r["window_end"])) for r in rows})
     blocks = [int(float(r["shear_stress_blocks"])) for r in rows]
     plateau = plateaus(rows, stats)
     body = bagnold(rows) + coincidence(rows) + convergence(rows) + attractive_share(rows)
-    body += collapse(collapse_csv) + localisation(rows, profiles) + lowrate(lowrate_csv)
+    body += collapse(collapse_csv) + localisation(rows, profiles) + lowrate(lowrate_csv, lowrate_profiles)
     head = [
         BEGIN,
         "",
@@ -432,6 +433,7 @@ def main():
     ap.add_argument("--stats", help="folder of dem-stats JSON, one per point")
     ap.add_argument("--collapse", help="the collapse runs' strain bins (strain_bins.py --csv)")
     ap.add_argument("--lowrate", help="the low-rate sweep's dem-collect table (two sizes)")
+    ap.add_argument("--lowrate-profiles", help="folder of the low-rate runs' dem-profile JSON")
     ap.add_argument("--out", required=True)
     ap.add_argument("--splice")
     ap.add_argument("--products")
@@ -440,7 +442,7 @@ def main():
     rows = read_table(a.table)
     if a.splice:
         spliceable(a.splice)  # refused before anything is written
-    text = section(rows, a.profiles, a.collapse, a.stats, a.lowrate)
+    text = section(rows, a.profiles, a.collapse, a.stats, a.lowrate, a.lowrate_profiles)
     tmp = f"{a.out}.tmp-{os.getpid()}"
     with open(tmp, "w") as f:
         f.write(text)
