@@ -223,75 +223,71 @@ def lowrate(path, profiles=None):
         return [(n, at[((phi, a, rate), n)], at[((phi, 0.0, rate), n)]) for n in ns
                 if ((phi, a, rate), n) in at and ((phi, 0.0, rate), n) in at]
 
-    def rates(phi):
-        return sorted({key(r)[2] for r in rows if key(r)[0] == phi})
+    def statement(label, phi, a, paper, cell, verdict):
+        """A row per rate: `cell(cohesive, dry)` gives each N's text and datum, `verdict` reads
+        the list of (N, datum)."""
+        for rate in sorted({key(r)[2] for r in rows if key(r)[0] == phi}):
+            got = [(n,) + cell(c, d) for n, c, d in pair(phi, a, rate)]
+            if got:
+                cells = "; ".join(f"N = {n}: {text}" for n, text, _ in got)
+                lines.append(f"| low rates: {label}, phi = {phi:g}, rate {rate:g} | {paper} | "
+                             f"{cells} | {verdict([(n, x) for n, _, x in got])} |")
 
-    for rate in rates(0.75):
-        cells, verdicts = [], []
-        for n, c, d in pair(0.75, 1e-3, rate):
-            zc, zd = Value(c, "coordination"), Value(d, "coordination")
-            q, qe = ratio(zd, zc)
-            cells.append(f"N = {n}: dry {zd.fmt()}, a = 1e-3 {zc.fmt()} (ratio {q:.2f} ± {qe:.1g})")
-            verdicts.append(q)
-        if cells:
-            worst = max(verdicts)
-            verdict = (f"far below: the dry z is at most {worst:.2f} of the cohesive one (paper 0.08)"
-                       if worst < 0.5 else f"not far below: ratio up to {worst:.2f} (paper 0.08)")
-            lines.append(f"| low rates: z dry far below a = 1e-3, phi = 0.75, rate {rate:g} | 0.19 "
-                         f"against about 2.4 (rate 5e-6) | {'; '.join(cells)} | {verdict} |")
-    for rate in rates(0.75):
-        cells, signs = [], []
-        for n, c, d in pair(0.75, 1e-3, rate):
-            cc, cd = Value(c, "torque_sign_correlation"), Value(d, "torque_sign_correlation")
-            cells.append(f"N = {n}: dry {cd.fmt()}, a = 1e-3 {cc.fmt()}")
-            signs.append((n, sign(cd), sign(cc)))
-        if cells:
-            if all(s[1:] == ("+", "-") for s in signs):
-                verdict = "agrees: dry > 0 and cohesive < 0 at every N"
-            else:
-                verdict = "differs: signs (dry, cohesive; 0 within 2 errors) " + ", ".join(
-                    f"N = {n} ({a}, {b})" for n, a, b in signs)
-            lines.append(f"| low rates: C_tau > 0 dry, < 0 at a = 1e-3, phi = 0.75, rate {rate:g} | "
-                         f"> 0 and < 0 (rate 5e-6) | {'; '.join(cells)} | {verdict} |")
-    for rate in rates(0.805):
-        cells, qs = [], []
-        for n, c, d in pair(0.805, 1e-5, rate):
-            zc, zd = Value(c, "coordination"), Value(d, "coordination")
-            sc, sd = Value(c, "shear_stress"), Value(d, "shear_stress")
-            qz, qze = ratio(zc, zd)
-            qs_, qse = ratio(sc, sd)
-            cells.append(f"N = {n}: z dry {zd.fmt()}, a = 1e-5 {zc.fmt()} (ratio {qz:.2f} ± "
-                         f"{qze:.1g}); sigma_xy dry {sd.fmt()}, a = 1e-5 {sc.fmt()} (ratio "
-                         f"{qs_:.2f} ± {qse:.1g})")
-            qs.append((n, qz, qs_))
-        if cells:
-            if all(qz >= 1.5 and qsig >= 1.5 for _, qz, qsig in qs):
-                verdict = "agrees: a = 1e-5 on the high-stress branch at every N"
-            elif all(abs(qz - 1) <= 0.1 and abs(qsig - 1) <= 0.1 for _, qz, qsig in qs):
-                verdict = ("differs: both on one branch (z and sigma_xy within 10 % of dry at "
-                           "every N; the paper's z ratio is 1.9)")
-            else:
-                verdict = "in between: " + ", ".join(
-                    f"N = {n}: z x{qz:.2f}, sigma_xy x{qsig:.2f}" for n, qz, qsig in qs)
-            lines.append(f"| low rates: the weakest attraction selects the high-stress branch, "
-                         f"phi = 0.805, rate {rate:g} | z about 1.6 dry against 3.1 at a = 1e-5 "
-                         f"(rate 5e-6) | {'; '.join(cells)} | {verdict} |")
-    for rate in rates(0.75):
-        cells, shares = [], []
-        for n, c, _ in pair(0.75, 1e-3, rate):
-            att, tot = Value(c, "shear_stress_attractive"), Value(c, "shear_stress")
-            q, qe = ratio(att, tot)
-            cells.append(f"N = {n}: {att.fmt()} of {tot.fmt()}: {q:.3g} ± {qe:.1g}")
-            shares.append((q, qe))
-        if cells:
-            if all(abs(q - 0.21) <= 2 * qe for q, qe in shares):
-                verdict = "agrees within 2 errors at every N"
-            else:
-                verdict = ("differs: " + ", ".join(f"{q:.2g}" for q, _ in shares)
-                           + " against 0.21; the paper's is at 5e-6, on the plateau")
-            lines.append(f"| low rates: attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate "
-                         f"{rate:g} | 0.21 at rate 5e-6 (1.2e-5 of 5.6e-5) | {'; '.join(cells)} | "
-                         f"{verdict} |")
+    def z_apart(c, d):
+        zc, zd = Value(c, "coordination"), Value(d, "coordination")
+        q, qe = ratio(zd, zc)
+        return f"dry {zd.fmt()}, a = 1e-3 {zc.fmt()} (ratio {q:.2f} ± {qe:.1g})", q
+
+    def far_below(got):
+        worst = max(q for _, q in got)
+        return (f"far below: the dry z is at most {worst:.2f} of the cohesive one (paper 0.08)"
+                if worst < 0.5 else f"not far below: ratio up to {worst:.2f} (paper 0.08)")
+
+    def signs(c, d):
+        cc, cd = Value(c, "torque_sign_correlation"), Value(d, "torque_sign_correlation")
+        return f"dry {cd.fmt()}, a = 1e-3 {cc.fmt()}", (sign(cd), sign(cc))
+
+    def opposite(got):
+        if all(s == ("+", "-") for _, s in got):
+            return "agrees: dry > 0 and cohesive < 0 at every N"
+        return "differs: signs (dry, cohesive; 0 within 2 errors) " + ", ".join(
+            f"N = {n} ({a}, {b})" for n, (a, b) in got)
+
+    def branches(c, d):
+        zc, zd = Value(c, "coordination"), Value(d, "coordination")
+        sc, sd = Value(c, "shear_stress"), Value(d, "shear_stress")
+        (qz, qze), (qs, qse) = ratio(zc, zd), ratio(sc, sd)
+        return (f"z dry {zd.fmt()}, a = 1e-5 {zc.fmt()} (ratio {qz:.2f} ± {qze:.1g}); sigma_xy "
+                f"dry {sd.fmt()}, a = 1e-5 {sc.fmt()} (ratio {qs:.2f} ± {qse:.1g})", (qz, qs))
+
+    def high_branch(got):
+        if all(qz >= 1.5 and qs >= 1.5 for _, (qz, qs) in got):
+            return "agrees: a = 1e-5 on the high-stress branch at every N"
+        if all(abs(qz - 1) <= 0.1 and abs(qs - 1) <= 0.1 for _, (qz, qs) in got):
+            return ("differs: both on one branch (z and sigma_xy within 10 % of dry at every N; "
+                    "the paper's z ratio is 1.9)")
+        return "in between: " + ", ".join(f"N = {n}: z x{qz:.2f}, sigma_xy x{qs:.2f}"
+                                          for n, (qz, qs) in got)
+
+    def share(c, _):
+        att, tot = Value(c, "shear_stress_attractive"), Value(c, "shear_stress")
+        q, qe = ratio(att, tot)
+        return f"{att.fmt()} of {tot.fmt()}: {q:.3g} ± {qe:.1g}", (q, qe)
+
+    def paper_share(got):
+        if all(abs(q - 0.21) <= 2 * qe for _, (q, qe) in got):
+            return "agrees within 2 errors at every N"
+        return ("differs: " + ", ".join(f"{q:.2g}" for _, (q, _) in got)
+                + " against 0.21; the paper's is at 5e-6, on the plateau")
+
+    statement("z dry far below a = 1e-3", 0.75, 1e-3, "0.19 against about 2.4 (rate 5e-6)",
+              z_apart, far_below)
+    statement("C_tau > 0 dry, < 0 at a = 1e-3", 0.75, 1e-3, "> 0 and < 0 (rate 5e-6)", signs,
+              opposite)
+    statement("the weakest attraction selects the high-stress branch", 0.805, 1e-5,
+              "z about 1.6 dry against 3.1 at a = 1e-5 (rate 5e-6)", branches, high_branch)
+    statement("attractive part of sigma_xy, a = 1e-3", 0.75, 1e-3,
+              "0.21 at rate 5e-6 (1.2e-5 of 5.6e-5)", share, paper_share)
     return lines + localisation(rows, profiles, "the low-rate runs")
 
 

@@ -19,6 +19,18 @@ grid:
     attraction: [0, 1.0e-5]
     shear-rate: [5.0e-5, 1.0e-4]
     N: [1024, 2048]
+  - phi: [0.75]
+    attraction: [0, 1.0e-3]
+    shear-rate: [1.0e-4]
+    N: [4096]
+  - phi: [0.805]
+    attraction: [0, 1.0e-5]
+    shear-rate: [1.0e-4]
+    N: [4096]
+  - phi: [0.75]
+    attraction: [0, 1.0e-3]
+    shear-rate: [2.0e-5]
+    N: [1024]
 run:
   strain: 3
   window-start: 1
