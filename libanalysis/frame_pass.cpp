@@ -58,8 +58,11 @@ void requireFrames(const FrameWindow& w, const std::string& path) {
 
 void runPass(const RunFileReader& file, const FrameWindow& window, FramePass& pass) {
     pass.prepare(window);
-    for (std::size_t k = 0; k < window.frames.size(); ++k)
-        pass.frame(file.frame(window.frames[k]), window.strain[k]);
+    Frame frame; // one storage for every frame: a pass may not keep a reference past frame()
+    for (std::size_t k = 0; k < window.frames.size(); ++k) {
+        file.readFrame(window.frames[k], frame);
+        pass.frame(frame, window.strain[k]);
+    }
     pass.conclude();
 }
 

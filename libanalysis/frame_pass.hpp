@@ -27,6 +27,8 @@ class FramePass {
 public:
     virtual ~FramePass() = default;
     virtual void prepare(const FrameWindow& window) = 0;
+    /// `frame` lives until the call returns (runPass reads every frame into one storage): a pass
+    /// keeps what it needs, not a reference.
     virtual void frame(const Frame& frame, double strain) = 0;
     virtual void conclude() = 0;
 };

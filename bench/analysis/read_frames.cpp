@@ -1,7 +1,7 @@
 // dem-bench-read-frames: the floor the analysis tools stand on. Opens a run file with the
-// project's own reader and calls dem::RunFileReader::frame(k) for every frame k in [first, last)
-// (all frames by default) and nothing else: the HDF5 reads, the checksums and the checks of
-// `frame`, without any analysis. Prints one line:
+// project's own reader and calls dem::RunFileReader::readFrame(k, frame), into one Frame as the
+// tools' passes do, for every frame k in [first, last) (all frames by default) and nothing else:
+// the HDF5 reads, the checksums and the checks of `frame`, without any analysis. Prints one line:
 //   frames F particles N pairs P seconds S
 // (S: wall seconds of the frame loop alone, the file already open; P: pairs summed over the frames,
 // so that the reads cannot be optimised away.)
@@ -28,8 +28,9 @@ int main(int argc, char** argv) {
         if (first > last) first = last;
         std::size_t particles = 0, pairs = 0;
         const auto t0 = std::chrono::steady_clock::now();
+        dem::Frame fr; // one storage for every frame, as the tools' passes read them
         for (std::size_t k = first; k < last; ++k) {
-            const dem::Frame fr = file.frame(k);
+            file.readFrame(k, fr);
             particles = fr.particles.size();
             if (fr.pairs) pairs += fr.pairs->size();
         }

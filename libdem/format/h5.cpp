@@ -456,8 +456,8 @@ std::string readStringDataset(hid_t loc, const std::string& path) {
 }
 
 template <class T>
-static std::vector<T> readRows(hid_t loc, const std::string& path, hsize_t first, hsize_t rows,
-                               hid_t type) {
+static void readRowsInto(hid_t loc, const std::string& path, hsize_t first, hsize_t rows,
+                         hid_t type, std::vector<T>& into) {
     Handle d = openDataset(loc, path);
     std::vector<hsize_t> dims = dimensions(d.id());
     if (dims.empty() || first + rows > dims[0])
@@ -469,13 +469,20 @@ static std::vector<T> readRows(hid_t loc, const std::string& path, hsize_t first
     std::size_t n = rows;
     for (std::size_t k = 1; k < dims.size(); ++k)
         n *= dims[k];
-    std::vector<T> v(n);
-    if (n == 0) return v;
+    into.resize(n);
+    if (n == 0) return;
     Handle fs(H5Dget_space(d.id()));
     H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
     Handle ms(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
-    checkStatus(H5Dread(d.id(), type, ms.id(), fs.id(), H5P_DEFAULT, v.data()), loc,
+    checkStatus(H5Dread(d.id(), type, ms.id(), fs.id(), H5P_DEFAULT, into.data()), loc,
                 "cannot read rows of '" + path + "' (corrupt data?)");
+}
+
+template <class T>
+static std::vector<T> readRows(hid_t loc, const std::string& path, hsize_t first, hsize_t rows,
+                               hid_t type) {
+    std::vector<T> v;
+    readRowsInto(loc, path, first, rows, type, v);
     return v;
 }
 
@@ -486,6 +493,14 @@ std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t f
 std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first,
                                       hsize_t count) {
     return readRows<std::int64_t>(loc, path, first, count, H5T_NATIVE_INT64);
+}
+void readDoubleRowsInto(hid_t loc, const std::string& path, hsize_t first, hsize_t count,
+                        std::vector<double>& into) {
+    readRowsInto(loc, path, first, count, H5T_NATIVE_DOUBLE, into);
+}
+void readIntRowsInto(hid_t loc, const std::string& path, hsize_t first, hsize_t count,
+                     std::vector<std::int64_t>& into) {
+    readRowsInto(loc, path, first, count, H5T_NATIVE_INT64, into);
 }
 
 std::vector<std::string> readStrings(hid_t loc, const std::string& path) {

@@ -121,6 +121,12 @@ std::vector<double> readDoubleRows(hid_t loc, const std::string& path, hsize_t f
                                    hsize_t count);
 std::vector<std::int64_t> readIntRows(hid_t loc, const std::string& path, hsize_t first,
                                       hsize_t count);
+/// The same into a caller's buffer (resized; its capacity reused, so a loop over frames does not
+/// allocate and fault in fresh pages for every row).
+void readDoubleRowsInto(hid_t loc, const std::string& path, hsize_t first, hsize_t count,
+                        std::vector<double>& into);
+void readIntRowsInto(hid_t loc, const std::string& path, hsize_t first, hsize_t count,
+                     std::vector<std::int64_t>& into);
 /// Every element of a 1-D string dataset (fixed or variable length).
 std::vector<std::string> readStrings(hid_t loc, const std::string& path);
 /// Element `row` of a 1-D fixed-width string dataset, reading that row alone.

@@ -3,7 +3,10 @@
 #include "libdem/format/layout.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -12,7 +15,42 @@ using namespace layout;
 namespace {
 
 /// What every stored particle set must satisfy; a violation means a damaged file.
-void validateParticles(const Particles& p, const std::string& path, const std::string& where) {
+/// Two disks at one point cannot be a state of the model; it is what a zeroed block (whose
+/// Fletcher-32 checksum is zero too, so HDF5 accepts it) reads back as. Linear time: an
+/// open-addressing table of storage indices keyed by the position's bits (`slots`, the caller's
+/// buffer, reused from frame to frame), -0 taken as +0 so that exactly equal positions collide.
+void requireDistinctPositions(const Particles& p, const std::string& path, const std::string& where,
+                              std::vector<std::uint32_t>& slots) {
+    const std::size_t n = p.size();
+    if (n < 2) return;
+    constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
+    std::size_t capacity = 1;
+    while (capacity < 2 * n)
+        capacity <<= 1;
+    slots.assign(capacity, kEmpty);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto hx = std::bit_cast<std::uint64_t>(p.x[i] + 0.0);
+        const auto hy = std::bit_cast<std::uint64_t>(p.y[i] + 0.0);
+        std::uint64_t h = hx * 0x9E3779B97F4A7C15ULL ^ (hy + 0x632BE59BD9B4E019ULL + (hx << 6));
+        h ^= h >> 31;
+        h *= 0xBF58476D1CE4E5B9ULL;
+        h ^= h >> 29;
+        for (std::size_t slot = h & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
+            const std::uint32_t j = slots[slot];
+            if (j == kEmpty) {
+                slots[slot] = static_cast<std::uint32_t>(i);
+                break;
+            }
+            if (p.x[j] == p.x[i] && p.y[j] == p.y[i])
+                throw h5::H5Error(path + ": " + where + ": particles id " +
+                                  std::to_string(p.id[j]) + " and " + std::to_string(p.id[i]) +
+                                  " are at the same position (damaged file?)");
+        }
+    }
+}
+
+void validateParticles(const Particles& p, const std::string& path, const std::string& where,
+                       std::vector<std::uint32_t>& slots) {
     for (std::size_t i = 0; i < p.size(); ++i) {
         auto bad = [&](const std::string& what) {
             throw h5::H5Error(path + ": " + where + ": particle " + std::to_string(i) + " (id " +
@@ -25,21 +63,7 @@ void validateParticles(const Particles& p, const std::string& path, const std::s
                            p.torque[i]))
             bad("a non-finite position, velocity, spin, force or torque");
     }
-    // Two disks at one point cannot be a state of the model; it is what a zeroed block (whose
-    // Fletcher-32 checksum is zero too, so HDF5 accepts it) reads back as.
-    std::vector<std::size_t> by_position(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i)
-        by_position[i] = i;
-    auto key = [&](std::size_t i) { return std::pair{p.x[i], p.y[i]}; };
-    std::sort(by_position.begin(), by_position.end(),
-              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
-    for (std::size_t k = 1; k < by_position.size(); ++k) {
-        const std::size_t a = by_position[k - 1], b = by_position[k];
-        if (key(a) == key(b))
-            throw h5::H5Error(path + ": " + where + ": particles id " + std::to_string(p.id[a]) +
-                              " and " + std::to_string(p.id[b]) +
-                              " are at the same position (damaged file?)");
-    }
+    requireDistinctPositions(p, path, where, slots);
 }
 
 /// The time-independent particle data (id, species, diameter, mass), sized for a frame or
@@ -130,7 +154,8 @@ Checkpoint RunFileReader::readCheckpoint(const std::string& cp, const std::strin
         p.fy[i] = row[6];
         p.torque[i] = row[7];
     }
-    validateParticles(p, path_, what + " " + std::to_string(k));
+    std::vector<std::uint32_t> slots;
+    validateParticles(p, path_, what + " " + std::to_string(k), slots);
     const std::vector<double> b = h5::readDoubleRows(f, cp + "box", k, 1);
     if (b.size() != kBoxColumns) throw h5::H5Error(path_ + ": checkpoint box must have 8 columns");
     for (double v : b)
@@ -234,32 +259,46 @@ std::vector<Event> RunFileReader::events() const {
 }
 
 Frame RunFileReader::frame(std::size_t k) const {
+    Frame fr;
+    readFrame(k, fr);
+    return fr;
+}
+
+void RunFileReader::readFrame(std::size_t k, Frame& fr) const {
     if (k >= frame_steps_.size())
         throw std::out_of_range(path_ + ": frame " + std::to_string(k) +
                                 " does not exist (file has " + std::to_string(frame_steps_.size()) +
                                 ")");
     const hid_t f = file_.id();
     const std::string g = kParticleGroup;
-    Frame fr;
     fr.step = frame_steps_[k];
     fr.time = h5::readDoubleRows(f, kFrameTime, k, 1).at(0);
     // The static data (ids, species, diameters, masses) of every frame are one dataset each: read
     // once per reader, not once per frame (a pass over 200 frames read them 200 times).
     if (!frame_static_) frame_static_ = readStaticParticles(f, kParticleGroup, path_);
-    fr.particles = *frame_static_;
-    const std::size_t n = fr.particles.size();
-    auto row = [&](const std::string& name, std::size_t width) {
-        std::vector<double> r = h5::readDoubleRow(f, g + "/" + name + "/value", k);
-        if (r.size() != n * width)
-            throw h5::H5Error(path_ + ": " + name + " has " + std::to_string(r.size()) +
+    Particles& p = fr.particles;
+    p.id = frame_static_->id;
+    p.type = frame_static_->type;
+    p.radius = frame_static_->radius;
+    p.mass = frame_static_->mass;
+    const std::size_t n = p.id.size();
+    auto row = [&](const std::string& name, std::size_t width, std::vector<double>& into) {
+        h5::readDoubleRowsInto(f, g + "/" + name + "/value", k, 1, into);
+        if (into.size() != n * width)
+            throw h5::H5Error(path_ + ": " + name + " has " + std::to_string(into.size()) +
                               " values in frame " + std::to_string(k) + ", expected " +
                               std::to_string(n * width));
-        return r;
     };
-    const auto pos = row("position", 3), vel = row("velocity", 3), force = row("force", 3);
-    const auto omega = row("omega", 1), torque = row("torque", 1);
-    fr.pressure = row("pressure", 1);
-    Particles& p = fr.particles;
+    row("position", 3, scratch_.position);
+    row("velocity", 3, scratch_.velocity);
+    row("force", 3, scratch_.force);
+    row("omega", 1, p.omega);
+    row("torque", 1, p.torque);
+    row("pressure", 1, fr.pressure);
+    for (std::vector<double>* v : {&p.x, &p.y, &p.vx, &p.vy, &p.fx, &p.fy})
+        v->resize(n);
+    const std::vector<double>&pos = scratch_.position, &vel = scratch_.velocity,
+          &force = scratch_.force;
     for (std::size_t i = 0; i < n; ++i) {
         p.x[i] = pos[3 * i];
         p.y[i] = pos[3 * i + 1];
@@ -267,12 +306,10 @@ Frame RunFileReader::frame(std::size_t k) const {
         p.vy[i] = vel[3 * i + 1];
         p.fx[i] = force[3 * i];
         p.fy[i] = force[3 * i + 1];
-        p.omega[i] = omega[i];
-        p.torque[i] = torque[i];
     }
     const std::vector<double> edges = h5::readDoubleRow(f, g + "/box/edges/value", k);
     if (edges.size() != 9) throw h5::H5Error(path_ + ": box/edges must be 3x3");
-    validateParticles(p, path_, "frame " + std::to_string(k));
+    validateParticles(p, path_, "frame " + std::to_string(k), scratch_.slots);
     for (double v : fr.pressure)
         if (!std::isfinite(v))
             throw h5::H5Error(path_ + ": frame " + std::to_string(k) +
@@ -288,11 +325,16 @@ Frame RunFileReader::frame(std::size_t k) const {
     h5::Handle box = h5::openGroup(f, g + "/box");
     fr.xlo = h5::readDoubleAttribute(box.id(), "origin_x");
     fr.ylo = h5::readDoubleAttribute(box.id(), "origin_y");
-    if (has_pairs_) fr.pairs = readPairs(k, p);
-    return fr;
+    if (has_pairs_) {
+        if (!fr.pairs) fr.pairs.emplace();
+        readPairs(k, p, *fr.pairs);
+    } else {
+        fr.pairs.reset();
+    }
 }
 
-std::vector<FramePair> RunFileReader::readPairs(std::size_t k, const Particles& p) const {
+void RunFileReader::readPairs(std::size_t k, const Particles& p,
+                              std::vector<FramePair>& out) const {
     const hid_t f = file_.id();
     const std::string g = std::string(kPairGroup) + "/";
     auto damaged = [&](const std::string& what) {
@@ -308,14 +350,17 @@ std::vector<FramePair> RunFileReader::readPairs(std::size_t k, const Particles& 
     if (first < 0 || count < 0 || first + count > rows)
         throw damaged("name rows " + std::to_string(first) + " + " + std::to_string(count) +
                       " of a table of " + std::to_string(rows));
-    const std::vector<std::int64_t> ids = h5::readIntRows(f, g + "ids", first, count);
-    const std::vector<double> normal = h5::readDoubleRows(f, g + "normal", first, count);
-    const std::vector<double> tangential = h5::readDoubleRows(f, g + "tangential", first, count);
+    std::vector<std::int64_t>& ids = scratch_.pair_ids;
+    std::vector<double>&normal = scratch_.pair_normal, &tangential = scratch_.pair_tangential;
+    const auto from = static_cast<hsize_t>(first), many = static_cast<hsize_t>(count);
+    h5::readIntRowsInto(f, g + "ids", from, many, ids);
+    h5::readDoubleRowsInto(f, g + "normal", from, many, normal);
+    h5::readDoubleRowsInto(f, g + "tangential", from, many, tangential);
     const auto m = static_cast<std::size_t>(count);
     if (ids.size() != 2 * m || normal.size() != 2 * m || tangential.size() != 2 * m)
         throw damaged("have tables of different shapes");
     const std::int64_t id_lo = p.size() ? p.id.front() : 0, id_hi = p.size() ? p.id.back() : -1;
-    std::vector<FramePair> out(m);
+    out.resize(m);
     for (std::size_t q = 0; q < m; ++q) {
         FramePair& e = out[q];
         e = {ids[2 * q],        ids[2 * q + 1],    normal[2 * q],
@@ -327,7 +372,6 @@ std::vector<FramePair> RunFileReader::readPairs(std::size_t k, const Particles& 
             !std::isfinite(e.tangential_x) || !std::isfinite(e.tangential_y))
             throw damaged("hold a non-finite force");
     }
-    return out;
 }
 
 std::map<std::string, ParameterValue> RunFileReader::parameters() const {

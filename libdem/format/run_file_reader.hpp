@@ -26,6 +26,9 @@ public:
     const std::vector<std::int64_t>& frameSteps() const { return frame_steps_; }
     /// Frame k, reading that frame's rows alone (with its pairs from schema 1.5 on).
     Frame frame(std::size_t k) const;
+    /// The same into `into`, every field overwritten and its buffers reused: a loop over frames
+    /// that reads into one Frame allocates nothing after the first (MDAnalysis's Timestep).
+    void readFrame(std::size_t k, Frame& into) const;
     /// Whether frames carry their interacting pairs (schema 1.5 on).
     bool hasPairs() const { return has_pairs_; }
     /// Parameters as stored at creation, by name.
@@ -50,12 +53,20 @@ public:
 private:
     std::string path_;
     h5::Handle file_;
-    std::vector<FramePair> readPairs(std::size_t k, const Particles& particles) const;
+    void readPairs(std::size_t k, const Particles& particles, std::vector<FramePair>& out) const;
     SchemaVersion version_;
     bool has_pairs_ = false;
     /// /particles/all's static data, read with the first frame (a cache behind the const frame():
     /// a reader is not for use from several threads at once).
     mutable std::optional<Particles> frame_static_;
+    /// Buffers of one frame's reading (interleaved rows, pair tables, the duplicate-position
+    /// table), kept from frame to frame for the same reason.
+    struct FrameScratch {
+        std::vector<double> position, velocity, force, pair_normal, pair_tangential;
+        std::vector<std::int64_t> pair_ids;
+        std::vector<std::uint32_t> slots;
+    };
+    mutable FrameScratch scratch_;
     std::vector<std::int64_t> frame_steps_;
     std::vector<std::int64_t> checkpoint_steps_;
     std::vector<std::int64_t> preparation_steps_;

@@ -3,7 +3,8 @@
 one-line error and a non-zero exit from every tool that reads them, never a crash, a hang or a
 silently wrong answer.
 
-Each mutant is a small valid run file with random bytes flipped, a block zeroed, or its tail cut.
+Each mutant is a small valid run file with random bytes flipped, a block zeroed, or its tail cut;
+and two disks put at one position (exactly equal, and +0 against -0) are refused by name.
 Every tool that reads run files (dem-export, dem-log, dem-sim --verify, dem-sim --restart) is run
 on it; the check fails on any signal (segfault, abort), time-out, or multi-line/unnamed error.
 
@@ -123,6 +124,23 @@ def main():
         r = subprocess.run(commands["dem-export"](name), capture_output=True, text=True)
         if not check(r.returncode != 0, f"{name} is rejected by dem-export"):
             crashes.append(name)
+    # Two disks at one point (what a zeroed block reads back as): refused, naming both ids; +0 and
+    # -0 are one point. Particles 3 and 7 (storage indices; ids 4 and 8) of the last frame.
+    for label, x3, x7 in (("equal", None, None), ("signed-zero", 0.0, -0.0)):
+        name = f"same-position-{label}.h5"
+        shutil.copy("valid.h5", name)
+        with h5py.File(name, "r+") as f:
+            pos = f["particles/all/position/value"]
+            row = pos[-1]
+            if x3 is not None:
+                row[3, 0], row[7, 0] = x3, x7
+            row[7, :2] = row[3, :2] if x3 is None else (x7, row[3, 1])
+            pos[-1] = row
+            ids = f["particles/all/id"][()]
+        r = subprocess.run(commands["dem-export"](name), capture_output=True, text=True)
+        check(r.returncode != 0 and "same position" in r.stderr and f"id {ids[3]} and {ids[7]}" in r.stderr
+              and len(r.stderr.strip().splitlines()) == 1,
+              f"two disks at one position ({label}) refused, both ids named: {r.stderr.strip()[:160]}")
     check(not (crashes or bad_errors or silent),
           f"{len(mutants)} files x {len(commands)} readers: {rejected} clean rejections, {accepted} reads of "
           f"undamaged parts, {len(crashes)} crashes, {len(bad_errors)} unclear errors, {len(silent)} silent corruptions")
