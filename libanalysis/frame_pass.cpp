@@ -38,6 +38,11 @@ FrameWindow frameWindow(const RunFileReader& file, double from, double to) {
 
 std::size_t indexOfId(const Frame& frame, std::int64_t id) {
     const std::vector<std::int64_t>& ids = frame.particles.id;
+    // Ids are strictly ascending (the reader checks it): when they are contiguous, as dem-sim
+    // writes them, the index is the offset from the first; otherwise a binary search.
+    if (!ids.empty() && ids.back() - ids.front() == static_cast<std::int64_t>(ids.size()) - 1 &&
+        id >= ids.front() && id <= ids.back())
+        return static_cast<std::size_t>(id - ids.front());
     const auto it = std::lower_bound(ids.begin(), ids.end(), id);
     if (it == ids.end() || *it != id)
         throw std::invalid_argument("a pair names particle id " + std::to_string(id) +

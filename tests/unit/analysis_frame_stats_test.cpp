@@ -4,11 +4,14 @@
 // across the Lees-Edwards boundary, sgn(0) = 0 in C_tau, the contact-force PDFs and the Coulomb
 // fraction.
 #include "libanalysis/dist/contact_distributions.hpp"
+#include "libanalysis/frame_pass.hpp"
 #include "libanalysis/stats/frame_observables.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace {
@@ -124,3 +127,19 @@ TEST(UnitFrameStatistics, ContactForcePdfsAndCoulombFractionByHand) {
 }
 
 } // namespace
+
+// indexOfId: the storage index of an id, by offset where the ids are contiguous (as dem-sim writes
+// them) and by search where they are not; an id the frame does not hold is refused either way.
+TEST(UnitFrameStatistics, IndexOfIdContiguousAndNot) {
+    dem::Frame contiguous, gaps;
+    contiguous.particles.id = {3, 4, 5, 6};
+    gaps.particles.id = {1, 2, 5, 9};
+    for (std::size_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(dem::analysis::indexOfId(contiguous, contiguous.particles.id[i]), i);
+        EXPECT_EQ(dem::analysis::indexOfId(gaps, gaps.particles.id[i]), i);
+    }
+    for (std::int64_t missing : {2, 7})
+        EXPECT_THROW(dem::analysis::indexOfId(contiguous, missing), std::invalid_argument);
+    for (std::int64_t missing : {0, 3, 8, 10})
+        EXPECT_THROW(dem::analysis::indexOfId(gaps, missing), std::invalid_argument);
+}
