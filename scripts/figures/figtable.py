@@ -199,6 +199,43 @@ def plot_signed(ax, x, y, err, colour, marker, label=None, size=5):
     return drawn
 
 
+def short_power(v):
+    """A tick label m x 10^e in mathtext, m left out when it is 1."""
+    exponent = math.floor(math.log10(v) + 1e-9)
+    mantissa = v / 10.0 ** exponent
+    if math.isclose(mantissa, 1.0, rel_tol=1e-6):
+        return rf"$10^{{{exponent}}}$"
+    return rf"${mantissa:.2g}\times10^{{{exponent}}}$"
+
+
+def log_axes(ax, which="xy"):
+    """Log scale on the axes named in `which`. Where the data span less than a decade, matplotlib
+    labels minor ticks (2, 3, 4 x 10^e) whose labels run into each other: the labels are then at
+    1, 2 and 5 x 10^e within the data (on y, at every m x 10^e where that leaves fewer than two),
+    minor ticks unlabelled. Call after plotting."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+    for name in which:
+        axis = ax.xaxis if name == "x" else ax.yaxis
+        (ax.set_xscale if name == "x" else ax.set_yscale)("log")
+        # Axes that share this one's axis share its ticks: the range is that of all of them.
+        group = (ax.get_shared_x_axes() if name == "x" else ax.get_shared_y_axes()).get_siblings(ax)
+        limits = [(a.dataLim.x0, a.dataLim.x1) if name == "x" else (a.dataLim.y0, a.dataLim.y1)
+                  for a in group if np.isfinite(a.dataLim.x0) and np.isfinite(a.dataLim.y0)]
+        lo = min((l for l, _ in limits), default=math.nan)
+        hi = max((h for _, h in limits), default=math.nan)
+        if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi) or hi / lo >= 10:
+            continue
+        decades = range(math.floor(math.log10(lo)) - 1, math.ceil(math.log10(hi)) + 1)
+        for mantissas in ((1, 2, 5),) + (((1, 2, 3, 4, 5, 6, 7, 8, 9),) if name == "y" else ()):
+            chosen = [m * 10.0 ** e for e in decades for m in mantissas
+                      if lo * (1 - 1e-9) <= m * 10.0 ** e <= hi * (1 + 1e-9)]
+            if len(chosen) >= 2:
+                axis.set_major_locator(FixedLocator(chosen))
+                axis.set_major_formatter(FuncFormatter(lambda v, _: short_power(v)))
+                axis.set_minor_formatter(NullFormatter())
+                break
+
+
 def grid(n, ncols, width=3.2, height=2.6, **kw):
     """A figure of n panels in rows of at most ncols; returns (figure, list of n axes)."""
     ncols = max(1, min(ncols, n))

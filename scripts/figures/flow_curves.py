@@ -29,8 +29,7 @@ def body():
             x, y = ft.values(members, "shear_stress")
             ft.plot_signed(ax, x, y, ft.errors(members, "shear_stress"), colour, marker,
                            ft.attraction_label(a))
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        ft.log_axes(ax, "xy")
         ax.set_title(rf"$\varphi = {phi:g}$")
         ax.set_xlabel(ft.RATE_LABEL)
         ax.set_ylabel(ft.STRESS_LABEL)

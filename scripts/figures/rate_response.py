@@ -45,9 +45,7 @@ def body():
                                 label=ft.attraction_label(a))
             for g in guides:
                 ax.axhline(g, color="0.5", ls=":", lw=0.8)
-            ax.set_xscale("log")
-            if log_y:
-                ax.set_yscale("log")
+            ft.log_axes(ax, "xy" if log_y else "x")
             if i == 0:
                 ax.set_title(rf"$\varphi = {phi:g}$")
             if i == len(QUANTITIES) - 1:

@@ -39,8 +39,7 @@ def body():
         for name, label, colour, marker in PARTS:
             x, y = ft.values(members, name)
             ft.plot_signed(ax, x, y, ft.errors(members, name), colour, marker, label)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        ft.log_axes(ax, "xy")
         ax.set_xlabel(ft.RATE_LABEL)
         ax.set_ylabel(r"stress [$k_n$]")
     # One legend for all panels, above them (inside, it would cover points).

@@ -12,7 +12,8 @@
   profiles.py on dem-profile
   JSON) and writes a valid PNG (signature, IHDR size) and PDF (%PDF- ... %%EOF); an existing
   output is refused and kept, --force replaces it; an empty table, a missing column, a curve
-  through two N (without --allow-mixed-N) and a bad JSON are one line and exit 1.
+  through two N (without --allow-mixed-N) and a bad JSON are one line and exit 1. A log axis whose
+  data span less than a decade gets at least two tick labels, none overlapping.
 * dem-export --format lammps-dump reads back, with a parser written here, to the stored values bit
   for bit (ids, types, radii, positions, velocities, spins, forces, torques, pressures), with the
   box by LAMMPS's bounding-box convention (xlo = xlo_bound - min(0, xy), ...) and the tilt equal
@@ -111,6 +112,46 @@ def read_dump(path):
     return frames
 
 
+def tick_labels(ax, renderer):
+    """The drawn x tick labels of `ax` (major and minor, inside the view) and whether any two of
+    them overlap."""
+    lo, hi = ax.get_xlim()
+    ticks = [(t.label1, v) for t, v in zip(ax.xaxis.get_major_ticks() + ax.xaxis.get_minor_ticks(),
+                                           list(ax.xaxis.get_majorticklocs()) + list(ax.xaxis.get_minorticklocs()))]
+    boxes = [(lab.get_text(), lab.get_window_extent(renderer)) for lab, v in ticks
+             if lab.get_visible() and lab.get_text() and lo <= v <= hi]
+    overlap = any(a.overlaps(b) for i, (_, a) in enumerate(boxes) for _, b in boxes[i + 1:])
+    return [text for text, _ in boxes], overlap
+
+
+def check_tick_labels(check, figures):
+    """figtable.log_axes on a flow-curve panel whose rates span less than a decade (1e-3 to 5e-3):
+    at least two rate labels and none overlapping (matplotlib 3.6's own log axis labels 2, 3 and
+    4 x 10^-3 into each other: reported beside, not required)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sys.path.insert(0, figures)
+    import figtable
+    result = {}
+    for label, ours in (("matplotlib", False), ("log_axes", True)):
+        fig, ax = plt.subplots(figsize=(3.2, 2.6))
+        ax.plot([1e-3, 2e-3, 5e-3], [2.1e-3, 3.0e-3, 5.2e-3], "o-")
+        if ours:
+            figtable.log_axes(ax, "xy")
+        else:
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+        fig.tight_layout()
+        fig.canvas.draw()
+        result[label] = tick_labels(ax, fig.canvas.get_renderer())
+        plt.close(fig)
+    texts, overlap = result["log_axes"]
+    check(len(texts) >= 2 and not overlap,
+          f"rates 1e-3 to 5e-3: the rate labels {texts} do not overlap (matplotlib's own "
+          f"{result['matplotlib'][0]} do: {result['matplotlib'][1]})")
+
+
 def main():
     t = setup(__doc__, "dem-collect", source=True)
     check, tools = t.check, os.path.join(t.build, "tools")
@@ -182,6 +223,8 @@ def main():
           f"runs of another model are refused: {r.stderr.strip()}")
     r = run([collect])
     check(r.returncode == 2 and "no run file" in r.stderr, "no file is bad usage")
+
+    check_tick_labels(check, figures)
 
     # The figure scripts, headless, on the table.
     env = dict(os.environ, MPLBACKEND="", DISPLAY="")
