@@ -25,7 +25,6 @@ Usage: check_collect.py BUILD_DIR SOURCE_DIR [--workdir DIR]
 """
 import csv
 import io
-import math
 import os
 import shutil
 import struct
