@@ -14,7 +14,6 @@ namespace dem {
 using namespace layout;
 namespace {
 
-/// What every stored particle set must satisfy; a violation means a damaged file.
 /// Two disks at one point cannot be a state of the model; it is what a zeroed block (whose
 /// Fletcher-32 checksum is zero too, so HDF5 accepts it) reads back as. Linear time: an
 /// open-addressing table of storage indices keyed by the position's bits (`slots`, the caller's
@@ -49,6 +48,7 @@ void requireDistinctPositions(const Particles& p, const std::string& path, const
     }
 }
 
+/// What every stored particle set must satisfy; a violation means a damaged file.
 void validateParticles(const Particles& p, const std::string& path, const std::string& where,
                        std::vector<std::uint32_t>& slots) {
     for (std::size_t i = 0; i < p.size(); ++i) {

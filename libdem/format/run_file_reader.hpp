@@ -27,7 +27,8 @@ public:
     /// Frame k, reading that frame's rows alone (with its pairs from schema 1.5 on).
     Frame frame(std::size_t k) const;
     /// The same into `into`, every field overwritten and its buffers reused: a loop over frames
-    /// that reads into one Frame allocates nothing after the first (MDAnalysis's Timestep).
+    /// that reads into one Frame allocates nothing after the first (MDAnalysis's Timestep). When
+    /// it throws (a damaged frame), `into` holds a mixture of frames: read it again or drop it.
     void readFrame(std::size_t k, Frame& into) const;
     /// Whether frames carry their interacting pairs (schema 1.5 on).
     bool hasPairs() const { return has_pairs_; }
