@@ -68,13 +68,13 @@ def main():
         w90 = 0.3 if r["phi"] == 0.81 and r["attraction"] == 1e-3 and r["shear-rate"] == 1e-3 else 0.9
         with open(os.path.join(profiles, name + ".json"), "w") as f:
             json.dump([{"checks": {"localization": {"w90_over_ly": w90}}}], f)
-    # The low-rate sweep (two sizes): at rate 1e-4 every statement holds; at 5e-5 the cohesive C_tau
-    # of N = 2048 is positive, a = 1e-5 at phi 0.805 stays on the dry branch, the attractive share
-    # is 0.05.
+    # The low-rate sweep (two sizes): at rate 1e-4 every statement holds (the plateau within 10 %);
+    # at 5e-5 the cohesive C_tau of N = 2048 is positive, a = 1e-5 at phi 0.805 stays on the dry
+    # branch, the attractive share is 0.05, the plateau 11 % low.
     low = []
     for n in (1024, 2048):
         low += [row(0.75, 0, 1e-4, 1e-6, z=0.2, ctau=0.05, n=n),
-                row(0.75, 1e-3, 1e-4, 5e-5, z=2.4, ctau=-0.05, att=0.21 * 5e-5, n=n),
+                row(0.75, 1e-3, 1e-4, 5.8e-5, z=2.4, ctau=-0.05, att=0.21 * 5.8e-5, n=n),
                 row(0.75, 0, 5e-5, 3e-7, z=0.2, ctau=0.05, n=n),
                 row(0.75, 1e-3, 5e-5, 5e-5, z=2.4, ctau=0.02 if n == 2048 else -0.05,
                     att=0.05 * 5e-5, n=n),
@@ -156,6 +156,11 @@ def main():
     s5 = cell("low rates: attractive part of sigma_xy, a = 1e-3, phi = 0.75, rate 5e-05", 4)
     t.check(s4.startswith("agrees") and s5.startswith("differs: 0.05, 0.05 against 0.21"),
             f"low rates: an attractive share of 0.21 agrees, 0.05 differs ({s5[:40]})")
+    p4 = cell("low rates: the yield-stress plateau of sigma_xy, a = 1e-3, phi = 0.75, rate 0.0001", 4)
+    p5 = cell("low rates: the yield-stress plateau of sigma_xy, a = 1e-3, phi = 0.75, rate 5e-05", 4)
+    t.check(p4 == "agrees within 10 % at every N (5.8e-05, 5.8e-05 against 5.6e-05)"
+            and p5.startswith("differs: 5e-05, 5e-05 against 5.6e-05"),
+            f"low rates: the plateau 5.8e-5 (4 %, 3.4 errors) is within 10 %, 5e-5 (11 %) differs ({p4}; {p5[:40]})")
     t.check("low-rate sweep's 16 runs (N = 1024, 2048 side by side" in text,
             "the section says how many low-rate runs of which sizes")
     spliced = open(doc).read()

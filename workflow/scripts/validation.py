@@ -274,11 +274,22 @@ def lowrate(path, profiles=None):
         q, qe = ratio(att, tot)
         return f"{att.fmt()} of {tot.fmt()}: {q:.3g} ± {qe:.1g}", (q, qe)
 
-    def paper_share(got):
-        if all(abs(q - 0.21) <= 2 * qe for _, (q, qe) in got):
-            return "agrees within 2 errors at every N"
-        return ("differs: " + ", ".join(f"{q:.2g}" for _, (q, _) in got)
-                + " against 0.21; the paper's is at 5e-6, on the plateau")
+    def near(paper, what):
+        """The verdict on values (q, error) against a value read off the paper's figure (two
+        digits: its own error is some per cent): within 2 errors, within 10 %, or not."""
+        def verdict(got):
+            if all(abs(q - paper) <= 2 * qe for _, (q, qe) in got):
+                return "agrees within 2 errors at every N"
+            worst = max(abs(q - paper) / paper for _, (q, _) in got)
+            values = ", ".join(f"{q:.2g}" for _, (q, _) in got)
+            if worst <= 0.10:
+                return f"agrees within 10 % at every N ({values} against {paper:g})"
+            return f"differs: {values} against {paper:g} ({what})"
+        return verdict
+
+    def stress(c, _):
+        v = Value(c, "shear_stress")
+        return f"{v.fmt()} ({v.mean / PAPER_PLATEAU:.2f} of the paper's)", (v.mean, v.error)
 
     statement("z dry far below a = 1e-3", 0.75, 1e-3, "0.19 against about 2.4 (rate 5e-6)",
               z_apart, far_below)
@@ -287,7 +298,11 @@ def lowrate(path, profiles=None):
     statement("the weakest attraction selects the high-stress branch", 0.805, 1e-5,
               "z about 1.6 dry against 3.1 at a = 1e-5 (rate 5e-6)", branches, high_branch)
     statement("attractive part of sigma_xy, a = 1e-3", 0.75, 1e-3,
-              "0.21 at rate 5e-6 (1.2e-5 of 5.6e-5)", share, paper_share)
+              "0.21 at rate 5e-6 (1.2e-5 of 5.6e-5)", share,
+              near(0.21, "the paper's is at 5e-6, on the plateau"))
+    statement("the yield-stress plateau of sigma_xy, a = 1e-3", 0.75, 1e-3,
+              f"{PAPER_PLATEAU:g} at rate 5e-6, flat below 1e-4", stress,
+              near(PAPER_PLATEAU, "the paper's is at 5e-6"))
     return lines + localisation(rows, profiles, "the low-rate runs")
 
 
