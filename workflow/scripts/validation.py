@@ -261,13 +261,14 @@ def lowrate(path, profiles=None):
                 f"dry {sd.fmt()}, a = 1e-5 {sc.fmt()} (ratio {qs:.2f} ± {qse:.1g})", (qz, qs))
 
     def high_branch(got):
+        """The branches by z (the paper's: 1.6 against 3.1); sigma_xy, noisier, reported beside."""
+        ratios = ", ".join(f"N = {n}: z x{qz:.2f}, sigma_xy x{qs:.2f}" for n, (qz, qs) in got)
         if all(qz >= 1.5 and qs >= 1.5 for _, (qz, qs) in got):
-            return "agrees: a = 1e-5 on the high-stress branch at every N"
-        if all(abs(qz - 1) <= 0.1 and abs(qs - 1) <= 0.1 for _, (qz, qs) in got):
-            return ("differs: both on one branch (z and sigma_xy within 10 % of dry at every N; "
-                    "the paper's z ratio is 1.9)")
-        return "in between: " + ", ".join(f"N = {n}: z x{qz:.2f}, sigma_xy x{qs:.2f}"
-                                          for n, (qz, qs) in got)
+            return f"agrees: a = 1e-5 on the high-stress branch at every N ({ratios})"
+        if all(abs(qz - 1) <= 0.1 for _, (qz, _) in got):
+            return (f"differs: both on one branch, z of a = 1e-5 within 10 % of dry at every N "
+                    f"(the paper's ratio 1.9; {ratios})")
+        return f"in between: {ratios}"
 
     def share(c, _):
         att, tot = Value(c, "shear_stress_attractive"), Value(c, "shear_stress")
