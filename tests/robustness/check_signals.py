@@ -84,17 +84,14 @@ def main():
         cmd = [sim] + SCENE + ["--out", out]
         aim = "shear" if k % 2 else "preparation"
         for attempt in range(6):
+            p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
             if attempt == 0 and aim == "shear":
-                p = subprocess.Popen(cmd, stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE, text=True)
                 for line in p.stderr:  # the shear run's first progress line
                     if line.startswith("shear:"):
                         break
                 time.sleep(rng.uniform(0.0, 0.5 * shear_s))
             else:
-                p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-                bound = 0.9 * prep_s if attempt == 0 else whole_s
-                time.sleep(rng.uniform(0.05, bound))
+                time.sleep(rng.uniform(0.05, 0.9 * prep_s if attempt == 0 else whole_s))
             sent = time.monotonic()
             p.send_signal(signal.SIGTERM)
             stdout, stderr = p.communicate(timeout=60)
